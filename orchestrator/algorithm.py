@@ -9,6 +9,16 @@ time point are consistent (no artificial delay through direct feedthrough).
 * Gauss-Seidel: instances step one after another in `System.order`; each
   reads the outputs at t + h of the instances stepped before it.
 
+Two settings reproduce the simpler conventions of other masters, so that
+their results can be compared with ours value for value (docs/ssp.md):
+
+* exchange = "delayed" (Jacobi only): after a step, every output is read
+  once, before any new input is set, as libcosim and fmpy's simulate_ssp do;
+  each feedthrough component then adds one step of delay.
+* initialization = "none": no exchange before the first step; connected
+  inputs keep their start values until then (fmpy's simulate_ssp starts
+  them at 0.0, as all of ours are).
+
 Time points are t0 + k*h, computed, never accumulated.
 """
 
@@ -27,6 +37,8 @@ class Master:
         e = system.wiring.experiment
         self.t0, self.h, self.steps = e.start, e.step, e.steps
         self.gauss_seidel = e.algorithm == "gauss-seidel"
+        self.delayed = e.exchange == "delayed"
+        self.initial_exchange = e.initialization == "exchange"
         self.instances = instances
         self.multiple = {n: system.wiring.components[n].step_multiple for n in instances}
         self.all_single_rate = all(m == 1 for m in self.multiple.values())
@@ -78,14 +90,30 @@ class Master:
         raise SimulationError(f"{what} at t={time:g} s did not reach a fixed point in {self.max_passes} passes; "
                               "raise experiment.init_iterations or check for an algebraic loop")
 
-    def initialize(self) -> None:
-        """In initialization mode: exchange initial outputs to a fixed point."""
-        self._settle(True, "initialization", self.t0)
+    def initialize(self, starts: dict[str, dict[str, Any]]) -> None:
+        """In initialization mode: exchange initial outputs to a fixed point, or, without an
+        initial exchange, hold every connected input at its start value (`starts`)."""
+        if self.initial_exchange:
+            self._settle(True, "initialization", self.t0)
+            return
+        for inst in self.instances.values():
+            for buf in inst.inputs.values():
+                for i, name in enumerate(buf.names):
+                    buf.values[i] = starts[inst.name].get(name, 0)  # FMI 2.0 requires an input start; 0 as fmpy
 
     def after_initialization(self) -> None:
-        self.exchange(self.t0)
+        if self.initial_exchange:
+            self.exchange(self.t0)
+        else:  # the initial outputs, for the record; they reach no input
+            for inst in self.instances.values():
+                inst.pull_outputs()
 
     def exchange(self, t: float) -> None:
+        """Make the inputs consistent with the outputs at t (after a step or an event). With the
+        delayed exchange, the step has already passed its outputs on, and an event's effect
+        waits for the next step, as it does in the masters that convention comes from."""
+        if self.delayed:
+            return
         if self.exact_exchange:
             self._pass(self.exchange_order, False)
         else:
@@ -121,11 +149,16 @@ class Master:
             return terminate
         due = self.order if self.all_single_rate else [i for i in self.order if not k % self.multiple[i.name]]
         for inst in due:
-            if not inst.feedthrough:  # feedthrough inputs were set in the last exchange
+            if self.delayed or not inst.feedthrough:  # else set in the last exchange
                 inst.push_inputs()
         for inst in due:
             terminate |= inst.do_step(t, self._span(inst, k)) == 2
-        if self.all_single_rate:
+        if self.delayed:
+            for inst in self.order:
+                if self._completes(inst, k):
+                    inst.pull_outputs()
+                    self._propagate(inst)
+        elif self.all_single_rate:
             self.exchange(t + self.h)
         else:
             self._pass([i for i in self.exchange_order if i.name in self.feedthrough or self._completes(i, k)],

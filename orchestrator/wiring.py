@@ -19,6 +19,8 @@ from .errors import WiringError, did_you_mean
 TOP_LEVEL = {"experiment", "components", "connections", "events", "output"}
 ALGORITHMS = ("jacobi", "gauss-seidel")
 NAN_POLICIES = ("error", "warn", "ignore")
+EXCHANGES = ("consistent", "delayed")
+INITIALIZATIONS = ("exchange", "none")
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _ARROW = re.compile(r"^\s*([^\s]+)\s*->\s*([^\s]+)\s*$")
 
@@ -35,6 +37,8 @@ class Experiment:
     stop_when: str = ""
     nan: str = "error"
     init_iterations: int = 20
+    exchange: str = "consistent"
+    initialization: str = "exchange"
 
     @property
     def steps(self) -> int:
@@ -197,7 +201,8 @@ def _check_times(reader: TableReader, e: Experiment, key: str) -> None:
 
 
 def _experiment(r: TableReader, t: dict[str, Any]) -> Experiment:
-    r.keys("experiment", t, {"start", "stop", "step", "algorithm", "order", "stop_when", "nan", "init_iterations"})
+    r.keys("experiment", t, {"start", "stop", "step", "algorithm", "order", "stop_when", "nan", "init_iterations",
+                                 "exchange", "initialization"})
     for required in ("stop", "step"):
         if required not in t:
             raise r.fail(f"experiment.{required}", "missing", "every wiring file sets experiment.stop and .step in s")
@@ -210,10 +215,14 @@ def _experiment(r: TableReader, t: dict[str, Any]) -> Experiment:
         stop_when=r.string("experiment.stop_when", t.get("stop_when", "")),
         nan=r.string("experiment.nan", t.get("nan", "error"), NAN_POLICIES),
         init_iterations=r.integer("experiment.init_iterations", t.get("init_iterations", 20), 1),
+        exchange=r.string("experiment.exchange", t.get("exchange", "consistent"), EXCHANGES),
+        initialization=r.string("experiment.initialization", t.get("initialization", "exchange"), INITIALIZATIONS),
     )
     _check_times(r, e, "experiment")
     if e.order and e.algorithm != "gauss-seidel":
         raise r.fail("experiment.order", "an explicit order only applies to algorithm = \"gauss-seidel\"")
+    if e.exchange == "delayed" and e.algorithm != "jacobi":
+        raise r.fail("experiment.exchange", "the delayed exchange only applies to algorithm = \"jacobi\"")
     return e
 
 

@@ -23,7 +23,8 @@ from lxml import etree
 
 from ..errors import UserError, WiringError, did_you_mean
 from ..fmu_import import FmuInfo, Variable, read_fmu
-from ..wiring import ALGORITHMS, NAN_POLICIES, Component, Connection, Event, Experiment, Output, Wiring
+from ..wiring import (ALGORITHMS, EXCHANGES, INITIALIZATIONS, NAN_POLICIES, Component, Connection, Event, Experiment,
+                      Output, Wiring)
 from .format import (AUV, AUV_ANNOTATION, FMU_TYPE, OSP, OSP_ANNOTATION, PARAMETER_SET_TYPE, SSC, SSD, SSD_NAME,
                      SSV, Value, parse_typed)
 
@@ -32,7 +33,8 @@ _IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _VALUE_TYPES = ("Real", "Integer", "Boolean", "String")
 _TRANSFORMATIONS = ("BooleanMappingTransformation", "IntegerMappingTransformation",
                     "EnumerationMappingTransformation")
-_SETTINGS = {"version", "stepSize", "algorithm", "nan", "initIterations", "plots", "order", "stopWhen"}
+_SETTINGS = {"version", "stepSize", "algorithm", "nan", "initIterations", "plots", "order", "stopWhen", "exchange",
+             "initialization"}
 
 
 def load_ssp(path: Path, workdir: Path, default_step: float | None = None,
@@ -381,7 +383,11 @@ class TableReader:
             return self.checked(element, Experiment(start, stop, step))
         algorithm = settings.get("algorithm", "jacobi")
         nan = settings.get("nan", "error")
-        for what, value, choices in (("algorithm", algorithm, ALGORITHMS), ("nan", nan, NAN_POLICIES)):
+        exchange = settings.get("exchange", "consistent")
+        initialization = settings.get("initialization", "exchange")
+        for what, value, choices in (("algorithm", algorithm, ALGORITHMS), ("nan", nan, NAN_POLICIES),
+                                     ("exchange", exchange, EXCHANGES),
+                                     ("initialization", initialization, INITIALIZATIONS)):
             if value not in choices:
                 raise self.fail(settings, f"{what} {value!r} is not one of {', '.join(choices)}")
         iterations = settings.get("initIterations", "20")
@@ -390,8 +396,10 @@ class TableReader:
         order = tuple(settings.get("order", "").split())
         if order and algorithm != "gauss-seidel":
             raise self.fail(settings, "an order only applies to algorithm gauss-seidel")
+        if exchange == "delayed" and algorithm != "jacobi":
+            raise self.fail(settings, "the delayed exchange only applies to algorithm jacobi")
         return self.checked(settings, Experiment(start, stop, step, algorithm, order, settings.get("stopWhen", ""),
-                                                 nan, int(iterations)))
+                                                 nan, int(iterations), exchange, initialization))
 
     def step(self, element: etree._Element | None, settings: etree._Element | None, parts: dict[str, _Part],
              default_step: float | None) -> float:

@@ -173,6 +173,10 @@ def _settings(system: System) -> etree._Element:
     settings = etree.Element(f"{{{AUV}}}Settings", version="1", stepSize=xml_double(e.step),
                              algorithm=e.algorithm, nan=e.nan, initIterations=str(e.init_iterations),
                              plots=ssv_text(wiring.output.plots))
+    if e.exchange != "consistent":
+        settings.set("exchange", e.exchange)
+    if e.initialization != "exchange":
+        settings.set("initialization", e.initialization)
     if e.order:
         settings.set("order", " ".join(e.order))
     if e.stop_when:

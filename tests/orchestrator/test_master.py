@@ -69,6 +69,30 @@ def test_sampled_gain_under_gauss_seidel_sees_the_fresh_integrator_output(test_f
     assert data["gain.y"].tolist() == y
 
 
+@pytest.mark.parametrize("gain", ["auvcosim_test_gain", "CGain"])
+def test_delayed_exchange_makes_a_feedthrough_gain_lag_one_step(test_fmus, tmp_path, gain):
+    """exchange = "delayed" reads the gain's output right after the step, before its new input:
+    y_k+1 = k*x_k, the recurrence of the sampled gain above, but with the consistent y_0 = k*x_0."""
+    text = loop(test_fmus, "jacobi", gain).replace('algorithm = "jacobi"', 'algorithm = "jacobi"\nexchange = "delayed"')
+    _, data = simulate(tmp_path, text)
+    x, y = [1.0], [-2.0]
+    for _ in range(10):
+        x, y = x + [x[-1] + H * y[-1]], y + [-2.0 * x[-1]]
+    assert data["int.y"].tolist() == x
+    assert data["gain.y"].tolist() == y
+
+
+@pytest.mark.parametrize("u_start", [0.0, 0.5])
+def test_without_initial_exchange_the_first_step_sees_the_inputs_start_values(test_fmus, tmp_path, u_start):
+    text = loop(test_fmus, "jacobi").replace('algorithm = "jacobi"', 'algorithm = "jacobi"\ninitialization = "none"')
+    _, data = simulate(tmp_path, text.replace("x0 = 1.0", f"x0 = 1.0, u = {u_start}"))
+    x = [1.0, 1.0 + H * u_start]  # int.u holds its start value for the first step; gain.u too
+    for _ in range(9):
+        x.append(x[-1] + H * (-2.0 * x[-1]))
+    assert data["gain.y"][0] == 0.0  # k times gain.u's start value 0
+    assert data["int.y"].tolist() == x
+
+
 def oscillator(fmus: dict[str, Path], algorithm: str) -> str:
     """x1' = x2, x2' = -x1 from two integrators; the minus sign is a connection gain."""
     return f"""

@@ -73,6 +73,7 @@ class Guidance:
         self._axis = tuple(float(v) for v in self.geometry.axis)
         self._y_int = 0.0  # integral LOS state, m (ilos.py)
         self._e_y = 0.0  # cross-track error of the last update, m
+        self._last: tuple[float, float, float] | None = None  # position of the last update
 
     @property
     def waypoints(self) -> np.ndarray:
@@ -93,6 +94,7 @@ class Guidance:
         self._segment = 0
         self._phase = Phase.HOMING
         self.arrival_time = None
+        self._last = (x, y, z)
         if self.status is not PlanStatus.OK:
             self.path = None
             self._phase = Phase.FAILED
@@ -121,6 +123,22 @@ class Guidance:
         docking = np.linalg.norm(waypoints - waypoints[-1], axis=1) <= self.geometry.region_radius
         return waypoints, docking, len(waypoints) - 2
 
+    def _relocate(self, x: float, y: float, z: float) -> None:
+        """After a navigation jump: go on from the segment nearest to (x, y, z), or plan from
+        there if there is no path (the last plan failed, e.g. from a master's zero inputs)."""
+        if self._phase is Phase.ARRIVED:
+            return
+        if self.path is None:
+            self.plan(x, y, z)
+        else:
+            self._segment = self.path.nearest(x, y, z)
+            self._phase = Phase.DOCKING_PREPARATION if self._docking[self._segment] else Phase.HOMING
+        self._y_int = 0.0  # it integrated the error along another part of the path
+
+    def _behind_dock(self, x: float, y: float, z: float) -> bool:
+        dock, axis = self._dock, self._axis
+        return (x - dock[0]) * axis[0] + (y - dock[1]) * axis[1] + (z - dock[2]) * axis[2] < 0.0
+
     def advance(self, h: float) -> None:
         """Integrate the integral-LOS state over a step of h seconds with the last update's error held."""
         if self.path is not None and self._phase is not Phase.ARRIVED and self.params.integral_gain:
@@ -130,13 +148,17 @@ class Guidance:
         """One guidance step at time t (s) for position (x, y, z) m NED, attitude (psi, theta) rad, surge u m/s."""
         if self.status is None:
             self.plan(x, y, z)
+        previous, self._last = self._last, (x, y, z)
+        jumped = previous is not None and math.dist(previous, self._last) > self.params.max_position_jump
+        if jumped:
+            self._relocate(x, y, z)
         path = self.path
         if path is None:
             # no path: hold heading and depth, level, stopped, rather than drive anywhere
             return GuidanceOutput(psi, 0.0, z, 0.0, 0.0, 0, Phase.FAILED, 0.0, 0.0,
                                   math.dist((x, y, z), self._dock), True, self.status)
         p = self.params
-        k = path.advance(self._segment, x, y, z)
+        k = self._segment if jumped else path.advance(self._segment, x, y, z)
         self._segment = k
         seg = path.segments[k]
         along, e_y, e_z = path_errors(seg, x, y, z)
@@ -151,13 +173,13 @@ class Guidance:
         u_d = self.speed_profile.speed(remaining)
         u_d_dot = -self.speed_profile.slope(remaining) * u
         dock = self._dock
-        ddx, ddy, ddz = x - dock[0], y - dock[1], z - dock[2]
-        distance = math.sqrt(ddx * ddx + ddy * ddy + ddz * ddz)
+        distance = math.dist((x, y, z), dock)
 
         if self._phase is Phase.HOMING and self._docking[k]:
             self._phase = Phase.DOCKING_PREPARATION
-        if (self._phase is not Phase.ARRIVED and k >= self._final_index
-                and ddx * self._axis[0] + ddy * self._axis[1] + ddz * self._axis[2] >= 0.0):
+        # arrival: travel (not a jump) across the docking plane on the final approach
+        if (self._phase is not Phase.ARRIVED and k >= self._final_index and not jumped and previous is not None
+                and self._behind_dock(*previous) and not self._behind_dock(x, y, z)):
             self._phase = Phase.ARRIVED
             self.arrival_time = t
         if self._phase is Phase.ARRIVED:

@@ -54,6 +54,9 @@ class GuidanceParams:
     acceptance_radius: float = 2.0  # m
     integral_gain: float = 0.4  # sigma of integral LOS (ilos.py); 0 = plain LOS, eq. (5.16)
     transition_distance: float = 2.5  # m each side of a waypoint
+    # a larger move between two updates is a navigation jump (a position fix, a master's first
+    # inputs), not travel: the guidance re-localizes on the path and does not count it as arrival
+    max_position_jump: float = 10.0  # m
     psi_correction_min: float = math.radians(-60.0)  # bounds of atan(-e_y / Delta), rad
     psi_correction_max: float = math.radians(60.0)
     theta_min: float = math.radians(-20.0)  # bounds of theta_d, rad, positive nose up
@@ -74,7 +77,7 @@ class GuidanceParams:
         positive = (
             "field_epsilon", "attraction_gain", "repulsion_gain", "influence_distance", "planning_step",
             "waypoint_spacing", "final_approach_length", "turn_radius", "lookahead", "transition_distance",
-            "cruise_speed", "final_speed", "slowdown_length", "max_planning_steps",
+            "cruise_speed", "final_speed", "slowdown_length", "max_planning_steps", "max_position_jump",
         )
         non_negative = ("switch_start", "switch_length", "node_clearance", "acceptance_radius", "integral_gain")
         angles = ("psi_correction_min", "psi_correction_max", "theta_min", "theta_max")

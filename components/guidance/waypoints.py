@@ -10,6 +10,7 @@ leg angle, so the LOS command has no step at a waypoint.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from ..gnc import ssa
@@ -60,6 +61,18 @@ class WaypointPath:
                 break
             k += 1
         return k
+
+    def nearest(self, x: float, y: float, z: float) -> int:
+        """The segment closest to (x, y, z), for re-localizing after a jump."""
+        best, best_d2 = 0, math.inf
+        for k, seg in enumerate(self.segments):
+            dx, dy, dz = x - seg.x0, y - seg.y0, z - seg.z0
+            s = min(max(dx * seg.tx + dy * seg.ty + dz * seg.tz, 0.0), seg.length)
+            ex, ey, ez = dx - s * seg.tx, dy - s * seg.ty, dz - s * seg.tz
+            d2 = ex * ex + ey * ey + ez * ez
+            if d2 < best_d2:
+                best, best_d2 = k, d2
+        return best
 
     def reference_angles(self, k: int, along: float) -> tuple[float, float]:
         """Path course and pitch at along-track position ``along`` (clamped) of segment k, eqs. (5.18)-(5.19)."""

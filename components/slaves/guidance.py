@@ -43,6 +43,7 @@ _SCALARS = {
     "acceptance_radius": ("m", "waypoint acceptance radius"),
     "integral_gain": ("1", "sigma of integral LOS against cross currents; 0 = plain LOS (eq. 5.16)"),
     "transition_distance": ("m", "half length of the optimal-waypoint transition, eqs. 5.17-5.19"),
+    "max_position_jump": ("m", "a larger move between two updates is a navigation jump: re-localize, no arrival"),
     "psi_correction_min": ("rad", "lower bound of atan(-e_y/Delta)"),
     "psi_correction_max": ("rad", "upper bound of atan(-e_y/Delta)"),
     "theta_min": ("rad", "lower bound of theta_d"),

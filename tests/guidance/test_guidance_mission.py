@@ -110,3 +110,64 @@ def test_instances_share_no_state(unicycle):
     assert outs == alone
     first, second = pairs[0][0].waypoints, pairs[1][0].waypoints
     assert first.shape != second.shape or (first != second).any()
+
+
+def test_one_sample_at_the_origin_is_a_jump_not_an_arrival(unicycle):
+    """A master without an initial exchange (fmpy's simulate_ssp) hands the first step zeros: the
+    vehicle seems to be at (0, 0, 0), on the docking plane 20 m above the dock, then back 838 m out."""
+    start = dict(x=-800.0, y=-250.0, z=5.0, psi=0.3)
+    plain, jumped = Guidance(), Guidance()
+    assert plain.plan(start["x"], start["y"], start["z"]) == jumped.plan(start["x"], start["y"], start["z"])
+    at_origin = jumped.update(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    assert not at_origin.done and jumped.arrival_time is None
+    assert at_origin.phase == Phase.DOCKING_PREPARATION  # on the final approach, the nearest segment
+    assert at_origin.waypoint_index == len(jumped.waypoints) - 1
+    vehicle = unicycle(**start)
+    for k in range(200):
+        a = plain.update(k * DT, vehicle.x, vehicle.y, vehicle.z, vehicle.psi, vehicle.theta, vehicle.u)
+        b = jumped.update(k * DT, vehicle.x, vehicle.y, vehicle.z, vehicle.psi, vehicle.theta, vehicle.u)
+        assert b.status == PlanStatus.OK and b.phase == a.phase == Phase.HOMING
+        assert (b.z_d, b.theta_d, b.cross_track_error, b.waypoint_index) == (a.z_d, a.theta_d, a.cross_track_error,
+                                                                            a.waypoint_index)
+        assert b.psi_d == a.psi_d  # the integral-LOS state started again from zero, like the plain one's
+        vehicle.step(a.psi_d, a.theta_d, a.u_d, DT)
+        plain.advance(DT)
+        jumped.advance(DT)
+    assert jumped.waypoints.tolist() == plain.waypoints.tolist()
+
+
+def test_a_jump_relocalizes_on_the_path_and_without_a_path_plans_from_there():
+    guidance = Guidance()
+    guidance.plan(-800.0, -250.0, 5.0)
+    guidance.update(0.0, -800.0, -247.0, 5.0, 0.3, 0.0, 1.3)  # 3 m off the path
+    guidance.advance(DT)
+    assert guidance._y_int != 0.0
+    ahead = guidance.waypoints[100] + [0.0, 1.0, 0.0]  # 1 m beside the path, far along it
+    out = guidance.update(DT, *ahead, 0.0, 0.0, 1.3)
+    assert out.waypoint_index in (100, 101) and abs(out.cross_track_error) <= 1.0
+    assert guidance._y_int == 0.0
+    failed = Guidance()
+    assert failed.plan(0.0, 0.0, 0.0) == PlanStatus.MISALIGNED  # from above the dock: no docking path
+    assert failed.update(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0).done
+    out = failed.update(DT, -800.0, -250.0, 5.0, 0.3, 0.0, 1.3)
+    assert out.status == PlanStatus.OK and not out.done and out.phase == Phase.HOMING
+    assert failed.waypoints[0].tolist() == [-800.0, -250.0, 5.0]
+
+
+def test_arrival_needs_travel_across_the_docking_plane(unicycle):
+    guidance = Guidance()
+    vehicle = unicycle(x=-800.0, y=-250.0, z=5.0, psi=0.3)
+    outputs = fly(guidance, vehicle)
+    assert outputs[-1].phase == Phase.ARRIVED
+    far, near = guidance.waypoints[-2], guidance.waypoints[-1]
+    again = Guidance()
+    again.plan(-800.0, -250.0, 5.0)
+    again._segment = len(again.path.segments) - 1  # on the final approach, as if flown there
+    beyond = near + 0.02 * (near - far)
+    assert again.update(0.0, *beyond, 0.0, 0.0, 1.3).phase != Phase.ARRIVED  # no sample before the plane
+    behind = near - 0.01 * (near - far)
+    again = Guidance()
+    again.plan(-800.0, -250.0, 5.0)
+    again._segment = len(again.path.segments) - 1
+    assert again.update(0.0, *behind, 0.0, 0.0, 1.3).phase != Phase.ARRIVED
+    assert again.update(DT, *beyond, 0.0, 0.0, 1.3).phase == Phase.ARRIVED

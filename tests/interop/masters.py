@@ -4,7 +4,8 @@ Each runner returns {"component.variable": values} on the time grid
 t_k = start + k*h, k = 0..N, so that differences are the masters' own. What
 each master does differently (measured, see docs/ssp.md) is undone here
 only where it is a matter of bookkeeping (row times, missing samples), not
-of results.
+of results. Two more runs of auv-cosim take the other masters' conventions
+(`CONVENTIONS`), so that their results can be compared value for value.
 
 `in_fresh_process` runs all three on one wiring file in a new Python process
 (`python -m tests.interop.masters WIRING OUT.npz MASTER,... NAME...`): our FMUs of one
@@ -15,10 +16,13 @@ a later system that needs another of the package's modules cannot import it.
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import os
 import subprocess
 import sys
 import zipfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +33,17 @@ from orchestrator.ssp import export_ssp
 from tests.support import ROOT
 
 
-def run_auv_cosim(wiring: Wiring, out_dir: Path) -> dict[str, np.ndarray]:
+# auv-cosim's settings for the conventions of the other masters (docs/ssp.md): both read each output
+# right after the step; fmpy also starts every connected input at 0.0 (so initialization = "none"
+# reproduces it where their start values are 0.0, as all of our FMUs' are) and has no stop condition
+CONVENTIONS = {"libcosim": {"exchange": "delayed"},
+               "fmpy": {"exchange": "delayed", "initialization": "none", "stop_when": ""}}
+
+
+def run_auv_cosim(wiring: Wiring, out_dir: Path, convention: str | None = None) -> dict[str, np.ndarray]:
+    if convention is not None:
+        experiment = dataclasses.replace(wiring.experiment, algorithm="jacobi", **CONVENTIONS[convention])
+        wiring = dataclasses.replace(wiring, experiment=experiment)
     result = run(wiring, out_dir, say=lambda _: None)
     assert result.ok, result.message
     data = pd.read_csv(result.csv)
@@ -51,15 +65,39 @@ def fmpy_parameter_set(ssp: Path):
     return merged
 
 
-def run_fmpy(ssp: Path, start: float, stop: float, step: float, parameters: bool = True) -> dict[str, np.ndarray]:
+@contextlib.contextmanager
+def fmpy_string_parameters() -> Iterator[None]:
+    """simulate_ssp's set_value handles Real, Integer, Enumeration and Boolean and raises
+    "Unsupported type: String" (fmpy 0.3.32): this adds the missing branch, fmi2SetString, and
+    changes nothing else."""
+    from fmpy.ssp import simulation
+
+    original = simulation.set_value
+
+    def set_value(component, name, value):
+        variable = component.variables[name]
+        if variable.type != "String":
+            return original(component, name, value)
+        component.fmu.setString([variable.valueReference], [str(value)])
+
+    simulation.set_value = set_value
+    try:
+        yield
+    finally:
+        simulation.set_value = original
+
+
+def run_fmpy(ssp: Path, start: float, stop: float, step: float, parameters: bool = True,
+             strings: bool = False) -> dict[str, np.ndarray]:
     """simulate_ssp's row k holds the outputs after its step from t_k, i.e. at t_k+1, and it has no
     row for the initial outputs; returned here on t_1..t_N with NaN at t_0. Its loop sums the time
     (t += h) and runs while t < stop, which takes one step too many at e.g. h = 0.1 to 1.0 s, so the
-    stop passed is half a step early."""
+    stop passed is half a step early. With `strings`, String parameters are set too."""
     from fmpy.ssp.simulation import simulate_ssp
 
-    result = simulate_ssp(str(ssp), start_time=start, stop_time=stop - step / 2, step_size=step,
-                          parameter_set=fmpy_parameter_set(ssp) if parameters else None)
+    with fmpy_string_parameters() if strings else contextlib.nullcontext():
+        result = simulate_ssp(str(ssp), start_time=start, stop_time=stop - step / 2, step_size=step,
+                              parameter_set=fmpy_parameter_set(ssp) if parameters else None)
     columns = {}
     for name in result.dtype.names[1:]:
         columns[name] = np.concatenate([[np.nan], result[name].astype(float)])
@@ -110,7 +148,9 @@ def _all_samples(read, index: int, reference: int, steps: int) -> tuple[list[int
 
 def in_fresh_process(wiring: Path, names: list[str], masters: tuple[str, ...] = ("ours", "fmpy", "libcosim")
                      ) -> dict[str, dict[str, np.ndarray]]:
-    """{master: {name: values}} for the masters named ("ours", "fmpy", "libcosim"), from a new Python process."""
+    """{master: {name: values}} from a new Python process, for the masters named: "ours", "fmpy",
+    "libcosim", "ours-as-libcosim" and "ours-as-fmpy" (auv-cosim with that master's conventions),
+    "fmpy-strings" (fmpy with String parameters set)."""
     out = wiring.with_suffix(".npz")
     done = subprocess.run([sys.executable, "-m", "tests.interop.masters", str(wiring), str(out), ",".join(masters),
                            *names], cwd=ROOT, capture_output=True, text=True, timeout=600)
@@ -128,7 +168,10 @@ def _main(wiring_file: str, out: str, masters: str, *names: str) -> None:
     e = wiring.experiment
     ssp = export_ssp(wiring, Path(wiring_file).with_suffix(".ssp"))
     runners = {"ours": lambda: run_auv_cosim(wiring, Path(out).with_suffix("")),
+               "ours-as-libcosim": lambda: run_auv_cosim(wiring, Path(out).with_suffix(".libcosim"), "libcosim"),
+               "ours-as-fmpy": lambda: run_auv_cosim(wiring, Path(out).with_suffix(".fmpy"), "fmpy"),
                "fmpy": lambda: run_fmpy(ssp, e.start, e.stop, e.step),
+               "fmpy-strings": lambda: run_fmpy(ssp, e.start, e.stop, e.step, strings=True),
                "libcosim": lambda: run_libcosim(ssp, list(names), e.stop, e.step)}
     results = {master: runners[master]() for master in masters.split(",")}
     np.savez(out, **{f"{master}/{name}": values for master, columns in results.items()

@@ -10,11 +10,14 @@ Where none of that is involved, all three agree to round-off.
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from components.mission.arrival import docking_plane_crossing
 from orchestrator import load_wiring
 from orchestrator.ssp import export_ssp
 from tests.interop.masters import in_fresh_process, run_auv_cosim, run_fmpy, run_libcosim
@@ -138,11 +141,10 @@ def plant_system(fmus: Path, guidance: bool) -> str:
         fmu = "{fmus / 'AuvPlant.fmu'}"
         parameters = {{ x0 = -800.0, y0 = -250.0, z0 = 5.0, psi0 = 0.3, u0 = 1.3, n = 1034.5, delta_r = 0.05 }}
         """
-    if guidance:  # its inputs start where the plant starts, so that a master without an initial exchange plans alike
+    if guidance:
         text += f"""
         [components.guidance]
         fmu = "{fmus / 'AuvGuidance.fmu'}"
-        parameters = {{ x = -800.0, y = -250.0, z = 5.0, psi = 0.3, u = 1.3 }}
         """
     return text
 
@@ -165,7 +167,16 @@ def test_our_plant_alone_agrees_in_all_three_masters(built_fmus, tmp_path):
 @pytest.fixture(scope="module")
 def plant_and_guidance(built_fmus, tmp_path_factory) -> dict[str, dict[str, np.ndarray]]:
     wiring = write_wiring(tmp_path_factory.mktemp("guided") / "guided.toml", plant_system(built_fmus, guidance=True))
-    return in_fresh_process(wiring, PLANT + GUIDANCE)
+    return in_fresh_process(wiring, PLANT + GUIDANCE, masters=("ours", "fmpy", "libcosim", "ours-as-libcosim",
+                                                               "ours-as-fmpy"))
+
+
+def test_plant_with_guidance_in_each_master_equals_ours_with_its_conventions(plant_and_guidance):
+    r = plant_and_guidance
+    for name in PLANT + GUIDANCE:
+        np.testing.assert_allclose(r["libcosim"][name], r["ours-as-libcosim"][name], rtol=1e-12, atol=1e-12,
+                                   err_msg=name)
+        np.testing.assert_array_equal(r["fmpy"][name][1:], r["ours-as-fmpy"][name][1:], err_msg=name)
 
 
 def test_plant_with_guidance_in_libcosim_lags_one_step_through_the_guidance(plant_and_guidance):
@@ -212,8 +223,13 @@ def test_closed_loop_plant_and_controller_differ_only_by_the_feedthrough_lag(bui
         fmu = "{built_fmus / 'AuvController.fmu'}"
         parameters = {{ psi_d = 0.5, z_d = 5.0, u_d = 1.3 }}
         """
-    results = in_fresh_process(write_wiring(tmp_path / "loop.toml", text), ["plant.psi", "plant.z", "controller.n"])
+    names = ["plant.psi", "plant.z", "controller.n"]
+    results = in_fresh_process(write_wiring(tmp_path / "loop.toml", text), names,
+                               masters=("ours", "fmpy", "libcosim", "ours-as-libcosim", "ours-as-fmpy"))
     ours, fmpy, libcosim = results["ours"], results["fmpy"], results["libcosim"]
+    for name in names:  # with each master's conventions, auv-cosim reproduces it
+        np.testing.assert_allclose(libcosim[name], results["ours-as-libcosim"][name], rtol=0, atol=1e-10, err_msg=name)
+        np.testing.assert_array_equal(fmpy[name][1:], results["ours-as-fmpy"][name][1:], err_msg=name)
     assert abs(ours["plant.psi"][-1] - 0.5) < 1e-2 and abs(ours["plant.z"][-1] - 5.0) < 1e-2
     assert 1e-5 < np.max(np.abs(libcosim["plant.psi"] - ours["plant.psi"])) < 2e-3
     assert np.max(np.abs(libcosim["plant.z"] - ours["plant.z"])) < 1e-3
@@ -222,18 +238,79 @@ def test_closed_loop_plant_and_controller_differ_only_by_the_feedthrough_lag(bui
     assert fmpy["controller.n"][1] - ours["controller.n"][0] > 100.0
 
 
-def test_docking_mission_in_libcosim_docks_two_steps_later(built_fmus, tmp_path):
-    """examples/docking.toml, with our Jacobi master: guidance -> controller -> plant holds two
-    feedthrough blocks, so libcosim's loop lags two steps and arrives 0.1 s later, a few cm off."""
+DOCKING = ["plant.x", "plant.y", "plant.z", "plant.psi", "plant.theta", "plant.u", "guidance.psi_d", "guidance.theta_d",
+           "guidance.phase", "guidance.cross_track_error", "controller.n", "controller.delta_r", "controller.delta_s"]
+
+
+@pytest.fixture(scope="module")
+def docking(built_fmus, tmp_path_factory) -> dict[str, dict[str, np.ndarray]]:
+    """examples/docking.toml (Jacobi) cut at 720 s, in every master and in ours with each one's conventions."""
     text = (ROOT / "examples" / "docking.toml").read_text().replace("../fmus/", f"{built_fmus}/")
-    text = text.replace('algorithm = "gauss-seidel"', 'algorithm = "jacobi"').replace("stop = 1200.0", "stop = 720.0")
-    names = ["plant.x", "plant.y", "plant.z", "plant.psi", "guidance.phase", "guidance.cross_track_error"]
-    results = in_fresh_process(write_wiring(tmp_path / "docking.toml", text), names, masters=("ours", "libcosim"))
-    ours, libcosim = results["ours"], results["libcosim"]
-    arrived = int(np.argmax(ours["guidance.phase"] == 2))
+    assert 'algorithm = "jacobi"' in text
+    wiring = write_wiring(tmp_path_factory.mktemp("docking") / "docking.toml", text.replace("stop = 1200.0", "stop = 720.0"))
+    return in_fresh_process(wiring, DOCKING, masters=("ours", "ours-as-libcosim", "ours-as-fmpy", "libcosim",
+                                                       "fmpy-strings"))
+
+
+def arrival(result: dict[str, np.ndarray]) -> int:
+    arrived = np.flatnonzero(result["guidance.phase"] == 2)
+    assert len(arrived), "did not dock"
+    return int(arrived[0])
+
+
+@pytest.mark.parametrize("master", ["ours", "libcosim", "fmpy-strings"])
+def test_docking_mission_docks_in_every_master(docking, master):
+    r = docking[master]
+    first = 1 if master.startswith("fmpy") else 0  # fmpy has no row for t_0
+    t = 0.05 * np.arange(len(r["plant.x"]))  # libcosim's time comes with each sample; the grid is the same
+    miss = docking_plane_crossing(t[first:], *(r[f"plant.{v}"][first:] for v in ("x", "y", "z", "psi", "theta", "u")),
+                                  (0.0, 0.0, 20.0), (1.0, 0.0, 0.0))
+    assert miss is not None and 712.0 < miss.time < 712.5
+    assert abs(miss.lateral) < 0.01 and abs(miss.vertical) < 0.01 and abs(miss.dpsi) < np.radians(0.1)
+
+
+def test_docking_mission_in_libcosim_equals_ours_with_the_delayed_exchange(docking):
+    """libcosim steps every FMU, then reads every output: with exchange = "delayed" auv-cosim does the
+    same, and the 712 s mission agrees to round-off (libcosim's times come from integer nanoseconds)."""
+    mine, libcosim = docking["ours-as-libcosim"], docking["libcosim"]
+    assert arrival(libcosim) == arrival(mine)
+    n = arrival(mine) + 1  # ours stops there (stop_when); libcosim runs on to 720 s
+    for name in DOCKING:
+        np.testing.assert_allclose(libcosim[name][:n], mine[name][:n], rtol=0, atol=1e-9, err_msg=name)
+
+
+def test_docking_mission_in_libcosim_docks_two_steps_after_our_consistent_exchange(docking):
+    """guidance -> controller -> plant holds two feedthrough blocks, so libcosim's loop lags two steps
+    and arrives 0.1 s later, a few cm off."""
+    ours, libcosim = docking["ours"], docking["libcosim"]
+    arrived = arrival(ours)
     assert arrived == len(ours["time"]) - 1 and 600.0 < ours["time"][arrived] < 720.0  # stop_when guidance.done
-    assert int(np.argmax(libcosim["guidance.phase"] == 2)) == arrived + 2
+    assert arrival(libcosim) == arrived + 2
     for name, bound in (("plant.x", 0.2), ("plant.y", 0.2), ("plant.z", 0.05), ("plant.psi", 0.01),
                         ("guidance.cross_track_error", 0.5)):
         difference = np.max(np.abs(libcosim[name][:arrived] - ours[name][:arrived]))
         assert 1e-6 < difference < bound, (name, difference)
+
+
+def test_docking_mission_in_fmpy_equals_ours_with_its_conventions(docking):
+    """fmpy, given the String parameters, runs the mission and docks; auv-cosim without the initial
+    exchange and with the delayed one gives the same numbers bit for bit, rows at t_1..t_N."""
+    mine, fmpy = docking["ours-as-fmpy"], docking["fmpy-strings"]
+    assert len(fmpy["time"]) == len(mine["time"]) == 14401  # no stop condition: on to 720 s
+    for name in DOCKING:
+        np.testing.assert_array_equal(fmpy[name][1:], mine[name][1:], err_msg=name)
+    assert arrival(fmpy) == arrival(docking["ours"]) + 3
+    # the guidance's inputs are zero at the first step: its plan from there (above the dock) fails,
+    # and it plans again from the first real position (a navigation jump, docs/guidance.md)
+    assert fmpy["guidance.phase"][1] == 3 and fmpy["guidance.phase"][2] == 0
+    assert fmpy["controller.n"][1] == 0.0 < docking["ours"]["controller.n"][1]  # u_d = 0 seen for one step
+
+
+def test_fmpy_cannot_set_the_docking_missions_string_parameters(built_fmus, tmp_path):
+    text = (ROOT / "examples" / "docking.toml").read_text().replace("../fmus/", f"{built_fmus}/")
+    wiring = load_wiring(write_wiring(tmp_path / "docking.toml", text))
+    ssp = export_ssp(wiring, tmp_path / "docking.ssp")
+    script = ("import sys; from tests.interop.masters import run_fmpy\n"
+              f"run_fmpy(__import__('pathlib').Path({str(ssp)!r}), 0.0, 1.0, 0.05)")
+    done = subprocess.run([sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode != 0 and "Unsupported type: String" in done.stderr

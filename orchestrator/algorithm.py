@@ -90,16 +90,11 @@ class Master:
         raise SimulationError(f"{what} at t={time:g} s did not reach a fixed point in {self.max_passes} passes; "
                               "raise experiment.init_iterations or check for an algebraic loop")
 
-    def initialize(self, starts: dict[str, dict[str, Any]]) -> None:
-        """In initialization mode: exchange initial outputs to a fixed point, or, without an
-        initial exchange, hold every connected input at its start value (`starts`)."""
+    def initialize(self) -> None:
+        """In initialization mode: exchange initial outputs to a fixed point; without the initial
+        exchange, connected inputs keep the start values their buffers were given."""
         if self.initial_exchange:
             self._settle(True, "initialization", self.t0)
-            return
-        for inst in self.instances.values():
-            for buf in inst.inputs.values():
-                for i, name in enumerate(buf.names):
-                    buf.values[i] = starts[inst.name].get(name, 0)  # FMI 2.0 requires an input start; 0 as fmpy
 
     def after_initialization(self) -> None:
         if self.initial_exchange:

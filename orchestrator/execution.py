@@ -19,7 +19,7 @@ from .errors import SimulationError
 from .fmu_import import Instance, Variable, extract_fmu
 from .manipulators import ScheduledEvents
 from .observers import CsvObserver, Observer, ProgressObserver
-from .system import System, load_infos, parameter_values, parse_value, resolve
+from .system import System, load_infos, parse_value, resolve
 from .wiring import Wiring
 
 
@@ -84,7 +84,7 @@ def run(wiring: Wiring, out_dir: Path, progress: bool = False, say: Callable[[st
             for name, inst in instances.items():
                 inst.setup(e.start, e.stop)
             events.apply_due(e.start)
-            master.initialize({name: parameter_values(system, name, "input") for name in instances})
+            master.initialize()
             for inst in instances.values():
                 inst.exit_initialization()
             master.after_initialization()

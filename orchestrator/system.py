@@ -338,11 +338,10 @@ def find_component(system: System, outputs: tuple[str, ...]) -> str | None:
     return next((name for name, info in system.infos.items() if set(outputs) <= set(info.names("output"))), None)
 
 
-def parameter_values(system: System, component: str, causality: str = "parameter") -> dict[str, Any]:
-    """A component's parameter (or input) values at the start of a run: the FMU's start values,
-    overridden by the wiring's."""
+def parameter_values(system: System, component: str) -> dict[str, Any]:
+    """A component's parameter values in a run: the FMU's start values, overridden by the wiring's."""
     info = system.infos[component]
     values = {v.name: parse_value(v, v.start, v.name, str(info.path))
-              for v in info.variables.values() if v.causality == causality and v.start is not None}
+              for v in info.variables.values() if v.causality == "parameter" and v.start is not None}
     values.update({v.name: value for v, value in system.starts.get(component, [])})
     return values

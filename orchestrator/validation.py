@@ -5,6 +5,14 @@ The FMU is driven with the inputs of ``<model>_in.csv`` over the experiment of
 the result inside the Cross-Check tolerance band (fmpy's `validate_signal`,
 the algorithm of the FMI Cross-Check compliance checker: a band of 10 % of
 the signal's range, widened over 20 of 1000 samples in time).
+
+At each t_k = start + k*h the inputs of t_k are set, the outputs read, then
+the FMU steps to t_k+1: an output that depends directly on an input shows
+that input's value at the same time, as in auv-cosim's master. (fmpy's
+simulate_fmu reads the outputs at t_k+1 before it sets the inputs of t_k+1,
+so a feedthrough output there lags its input by a step.) Between rows a Real
+input is interpolated linearly and an Integer or Boolean one held; at a time
+given twice, the later row holds from that time on.
 """
 
 from __future__ import annotations
@@ -14,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
-from .fmu_import import read_fmu
+from .errors import SimulationError, UserError
+from .fmu_import import FmuInfo, Instance, extract_fmu, read_fmu
 
 
 @dataclass(frozen=True)
@@ -69,9 +77,54 @@ def read_options(path: Path | None, reference: np.ndarray) -> dict[str, float]:
         raise UserError(f"{path}: {exc} (lines like StartTime,0.0 / StopTime,10.0 / StepSize,0.1 / RelTol,1e-6)") from None
 
 
+def input_at(times: np.ndarray, values: np.ndarray, t: float, held: bool) -> float:
+    """The input at t: the last row at or before t (the later of two at one time), linearly
+    interpolated to the next row unless held."""
+    i = int(np.searchsorted(times, t + 1e-9 * max(1.0, abs(t)), side="right")) - 1
+    if i < 0:
+        return float(values[0])
+    if held or i + 1 >= len(times) or abs(times[i] - t) <= 1e-9 * max(1.0, abs(t)):
+        return float(values[i])
+    w = (t - times[i]) / (times[i + 1] - times[i])
+    return float(values[i] + w * (values[i + 1] - values[i]))
+
+
+def simulate(info: FmuInfo, inputs: np.ndarray, names: list[str], start: float, stop: float,
+             step: float) -> dict[str, np.ndarray]:
+    """The FMU alone, driven by the input table on t_k = start + k*step; {"time": ..., name: ...}."""
+    in_vars = [info.variables[n] for n in inputs.dtype.names[1:]]
+    out_vars = [info.variables[n] for n in names]
+    times = inputs["time"].astype(float)
+    instance = Instance(info.model_name, info, extract_fmu(info.path), lambda *_: None, in_vars, out_vars)
+    columns = [(buf.values, i, inputs[name].astype(float), kind != "Real")
+               for kind, buf in instance.inputs.items() for i, name in enumerate(buf.names)]
+    steps = max(0, round((stop - start) / step))
+    rows = np.empty((steps + 1, len(names)))
+    where = {name: (kind, buf.names.index(name)) for kind, buf in instance.outputs.items() for name in buf.names}
+
+    def set_inputs(t: float) -> None:
+        for values, i, column, held in columns:
+            values[i] = input_at(times, column, t, held)
+        instance.push_inputs()
+
+    try:
+        instance.setup(start, stop)
+        set_inputs(start)
+        instance.exit_initialization()
+        for k in range(steps + 1):
+            t = start + k * step
+            set_inputs(t)
+            instance.pull_outputs()
+            rows[k] = [instance.outputs[kind].values[i] for kind, i in (where[n] for n in names)]
+            if k < steps and instance.do_step(t, step) == 2:
+                raise SimulationError(f"the FMU asked to terminate at t={t + step:g} s", info.model_name, t)
+    finally:
+        instance.close()
+    return {"time": start + step * np.arange(steps + 1), **{n: rows[:, j] for j, n in enumerate(names)}}
+
+
 def validate(fmu: Path, inputs_csv: Path, reference_csv: Path, options: Path | None = None,
              plot_dir: Path | None = None) -> ValidationReport:
-    from fmpy import simulate_fmu
     from fmpy.util import validate_signal
 
     info = read_fmu(fmu)
@@ -87,10 +140,8 @@ def validate(fmu: Path, inputs_csv: Path, reference_csv: Path, options: Path | N
     if missing:
         raise UserError(f"{reference_csv}: {fmu.name} has no variable {missing[0]!r}")
     try:
-        result = simulate_fmu(str(fmu), validate=False, start_time=opts["StartTime"], stop_time=opts["StopTime"],
-                              output_interval=opts["StepSize"], relative_tolerance=opts["RelTol"],
-                              input=inputs, output=names, fmi_type="CoSimulation")
-    except Exception as exc:
+        result = simulate(info, inputs, names, opts["StartTime"], opts["StopTime"], opts["StepSize"])
+    except SimulationError as exc:
         raise UserError(f"{fmu}: simulation failed: {exc}") from None
     checks = []
     failing = []
@@ -99,7 +150,8 @@ def validate(fmu: Path, inputs_csv: Path, reference_csv: Path, options: Path | N
         t, y = result["time"].astype(float), result[name].astype(float)
         band = validate_signal(t=t, y=y, t_ref=t_ref.copy(), y_ref=y_ref)
         outliers = int(np.count_nonzero(band[3]))
-        error = float(np.max(np.abs(np.interp(t_ref, t, y) - y_ref)))
+        same_grid = len(t) == len(t_ref) and np.allclose(t, t_ref, rtol=0, atol=1e-9)
+        error = float(np.max(np.abs((y if same_grid else np.interp(t_ref, t, y)) - y_ref)))
         checks.append(SignalCheck(name, outliers == 0, outliers, error))
         if outliers:
             failing.append((name, t, y, t_ref, y_ref, band))

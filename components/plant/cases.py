@@ -1,20 +1,18 @@
-"""Validation manoeuvres of the plant core, written as FMI Cross-Check reference files.
+"""Validation manoeuvres of the plant core, as FMI Cross-Check cases (components/crosscheck.py).
 
 Each case starts in straight, level flight at 1.3 m/s with the default
 ``PlantParameters`` (the FMU must use the same defaults), holds its inputs over
 each communication step, and records the 12 outputs at every communication
-point. ``python -m components.plant.cases OUTDIR`` writes, per case,
-OUTDIR/<case>/AuvPlant_in.csv, AuvPlant_ref.csv and AuvPlant_ref.opt.
+point.
 """
 
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 
+from ..crosscheck import CaseResult
 from .coefficients import NPS_AUV_II
 from .dynamics import balancing_shaft_speed
 from .simulator import OUTPUT_NAMES, AuvPlant, PlantParameters
@@ -37,15 +35,6 @@ class Case:
     start: float = 0.0
     stop: float = 100.0
     step: float = 0.1
-
-
-@dataclass(frozen=True)
-class CaseResult:
-    """Input table (time + INPUT_NAMES), reference table (time + OUTPUT_NAMES), experiment (start, stop, step)."""
-
-    inputs: list[tuple[float, ...]]
-    reference: list[tuple[float, ...]]
-    experiment: tuple[float, float, float]
 
 
 def _after(t: float, t_step: float) -> bool:
@@ -84,37 +73,4 @@ def simulate_case(name: str) -> CaseResult:
             plant.step(case.start + (k - 1) * case.step, case.step, *inputs[-1][1:])
         inputs.append((t, *case.inputs(t)))
         reference.append((t, *plant.outputs()))
-    return CaseResult(inputs, reference, (case.start, case.stop, case.step))
-
-
-def _write_csv(path: Path, names: tuple[str, ...], rows: list[tuple[float, ...]]) -> None:
-    header = ",".join(f'"{n}"' for n in ("time", *names))
-    # time rounded for reading (t0 + k h carries 1e-16 noise); values at full precision
-    lines = (",".join((repr(round(row[0], 9)), *map(repr, row[1:]))) for row in rows)
-    path.write_text(header + "\n" + "".join(line + "\n" for line in lines))
-
-
-def write_case(name: str, outdir: Path) -> Path:
-    """Write the Cross-Check files of one case into outdir/<name>/ and return that folder."""
-    result = simulate_case(name)
-    folder = Path(outdir) / name
-    folder.mkdir(parents=True, exist_ok=True)
-    _write_csv(folder / f"{MODEL_NAME}_in.csv", INPUT_NAMES, result.inputs)
-    _write_csv(folder / f"{MODEL_NAME}_ref.csv", OUTPUT_NAMES, result.reference)
-    start, stop, step = result.experiment
-    (folder / f"{MODEL_NAME}_ref.opt").write_text(
-        f"StartTime,{start!r}\nStopTime,{stop!r}\nStepSize,{step!r}\nRelTol,1e-06\n")
-    return folder
-
-
-def main(argv: list[str]) -> int:
-    if len(argv) != 1:
-        print("usage: python -m components.plant.cases OUTDIR", file=sys.stderr)
-        return 2
-    for name in CASES:
-        print(write_case(name, Path(argv[0])))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    return CaseResult(INPUT_NAMES, inputs, OUTPUT_NAMES, reference, (case.start, case.stop, case.step))

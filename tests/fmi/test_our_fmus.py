@@ -86,23 +86,26 @@ def test_plant_instances_keep_their_own_state_over_many_instantiations(built_fmu
     assert last["b.u"] < 0.5 and last["b.x"] < -9.5  # no thrust: decelerating from 0.5 m/s
 
 
-@pytest.mark.parametrize("case", sorted(p.name for p in (ROOT / "examples" / "validation" / "AuvPlant").iterdir()))
-def test_plant_fmu_reproduces_the_shipped_cross_check_references(built_fmus, tmp_path, case):
+SHIPPED = ROOT / "examples" / "validation"
+
+
+@pytest.mark.parametrize("model, case", sorted((m.name, c.name) for m in SHIPPED.iterdir() for c in m.iterdir()))
+def test_our_fmus_reproduce_the_shipped_cross_check_references(built_fmus, tmp_path, model, case):
     from orchestrator.validation import validate
 
-    folder = ROOT / "examples" / "validation" / "AuvPlant" / case
-    report = validate(built_fmus / "AuvPlant.fmu", folder / "AuvPlant_in.csv", folder / "AuvPlant_ref.csv",
-                      folder / "AuvPlant_ref.opt", tmp_path)
+    folder = SHIPPED / model / case
+    report = validate(built_fmus / f"{model}.fmu", folder / f"{model}_in.csv", folder / f"{model}_ref.csv",
+                      folder / f"{model}_ref.opt", tmp_path)
     assert report.passed
     assert max(c.max_error for c in report.checks) < 1e-9  # the same core: agreement to round-off
 
 
 def test_shipped_references_are_current(tmp_path):
-    from components.plant.cases import CASES, write_case
+    from components.crosscheck import write_all
 
-    for name in CASES:
-        fresh = write_case(name, tmp_path)
-        shipped = ROOT / "examples" / "validation" / "AuvPlant" / name
-        for file in ("AuvPlant_in.csv", "AuvPlant_ref.csv", "AuvPlant_ref.opt"):
-            assert (fresh / file).read_text() == (shipped / file).read_text(), f"{name}/{file}: regenerate with " \
-                "python -m components.plant.cases examples/validation/AuvPlant"
+    write_all(tmp_path)
+    fresh = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file())
+    assert fresh == sorted(p.relative_to(SHIPPED) for p in SHIPPED.rglob("*") if p.is_file())
+    for file in fresh:
+        assert (tmp_path / file).read_text() == (SHIPPED / file).read_text(), \
+            f"{file}: regenerate with python -m components.crosscheck examples/validation"

@@ -82,6 +82,20 @@ def test_the_external_controller_meets_the_controller_contract(pd_controller):
     assert "CONFORMS to the controller contract" in done.stdout
 
 
+def test_the_external_controller_checked_against_our_reference_case_fails_and_shows_where(pd_controller, tmp_path):
+    """A PD autopilot is not our SMC: `validate` names each signal outside the Cross-Check band and plots it."""
+    case = ROOT / "examples" / "validation" / "AuvController" / "heading_step"
+    done = run_cli("validate", str(pd_controller), "--input", str(case / "AuvController_in.csv"),
+                   "--reference", str(case / "AuvController_ref.csv"), "-o", str(tmp_path))
+    assert done.returncode == 1, done.stdout + done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith("PdController.fmu against") and "(0 s to 30 s, step 0.05 s)" in lines[0]
+    for signal in ("delta_r", "delta_s", "n"):
+        assert any(line.split()[:2] == [signal, "FAIL"] for line in lines), signal
+        assert (tmp_path / f"PdController_{signal}.png").stat().st_size > 10_000
+    assert "FAIL: 0 of 3 signals inside the Cross-Check band" in done.stdout
+
+
 def test_docking_with_a_c_controller_in_place_of_ours(built_fmus, tmp_path, pd_controller):
     wiring = load_wiring(replaced_wiring(tmp_path, built_fmus, pd_controller))
     assert wiring.components["controller"].fmu == pd_controller

@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from components.plant.cases import CASES, INPUT_NAMES, main, simulate_case, write_case
+from components.crosscheck import main, write_case
+from components.plant.cases import CASES, INPUT_NAMES, MODEL_NAME, simulate_case
 from components.plant.simulator import OUTPUT_NAMES, AuvPlant, PlantParameters
 
 
@@ -36,7 +37,7 @@ def test_cases_show_the_documented_responses():
 
 
 def test_files_are_in_cross_check_format(tmp_path):
-    folder = write_case("rudder_step", tmp_path)
+    folder = write_case(MODEL_NAME, "rudder_step", simulate_case("rudder_step"), tmp_path)
     with open(folder / "AuvPlant_in.csv", newline="") as f:
         rows = list(csv.reader(f))
     assert rows[0] == ["time", *INPUT_NAMES]
@@ -50,10 +51,11 @@ def test_files_are_in_cross_check_format(tmp_path):
     assert opt == ["StartTime,0.0", "StopTime,100.0", "StepSize,0.1", "RelTol,1e-06"]
 
 
-def test_command_line_writes_every_case(tmp_path, capsys):
+def test_command_line_writes_every_case_of_every_component(tmp_path, capsys):
     assert main([str(tmp_path)]) == 0
     for name in CASES:
-        assert (tmp_path / name / "AuvPlant_ref.opt").is_file()
+        assert (tmp_path / "AuvPlant" / name / "AuvPlant_ref.opt").is_file()
+    assert {p.name for p in tmp_path.iterdir()} == {"AuvPlant", "AuvController", "AuvGuidance"}
     assert main([]) == 2 and "usage" in capsys.readouterr().err
     with pytest.raises(ValueError, match="rudder_step"):
         simulate_case("zigzag")

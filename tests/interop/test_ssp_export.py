@@ -201,3 +201,16 @@ def test_cli_export_of_a_bad_wiring_is_one_line_and_writes_nothing(test_fmus, tm
     assert done.stderr == (f"auv-cosim: error: {wiring}: connections[0] to: gain (CGain.fmu) has no variable 'uu' "
                            "(did you mean 'u'?)\n")
     assert not (tmp_path / "bad.ssp").exists()
+
+
+def test_the_exchange_conventions_travel_in_the_annotation(test_fmus, tmp_path):
+    text = loop_system(test_fmus).replace('algorithm = "gauss-seidel"\n        order = ["int", "gain", "slow"]',
+                                          'exchange = "delayed"\n        initialization = "none"')
+    original = load_wiring(write_wiring(tmp_path / "delayed.toml", text))
+    ssp = export_ssp(original, tmp_path / "delayed.ssp")
+    settings = etree.fromstring(zipfile.ZipFile(ssp).read("SystemStructure.ssd")).find(
+        "ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation[@type='org.auv-cosim']/auv:Settings", NS)
+    assert (settings.get("exchange"), settings.get("initialization")) == ("delayed", "none")
+    loaded = load_ssp(ssp, tmp_path / "unpacked")
+    assert loaded.experiment == original.experiment
+    assert (loaded.experiment.exchange, loaded.experiment.initialization) == ("delayed", "none")

@@ -139,6 +139,9 @@ def validate(fmu: Path, inputs_csv: Path, reference_csv: Path, options: Path | N
     missing = [n for n in names if n not in known]
     if missing:
         raise UserError(f"{reference_csv}: {fmu.name} has no variable {missing[0]!r}")
+    for path, name in [(inputs_csv, n) for n in inputs.dtype.names[1:]] + [(reference_csv, n) for n in names]:
+        if known[name].type == "String":
+            raise UserError(f"{path}: column {name!r} is a String variable; Cross-Check tables hold numbers")
     try:
         result = simulate(info, inputs, names, opts["StartTime"], opts["StopTime"], opts["StepSize"])
     except SimulationError as exc:

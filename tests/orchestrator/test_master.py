@@ -178,11 +178,13 @@ def test_step_multiple_steps_a_component_every_m_base_steps(test_fmus, tmp_path)
     assert data["slow.y"].tolist() == pytest.approx(expected, abs=1e-15)
 
 
-def test_event_sets_an_unconnected_input_at_its_time(test_fmus, tmp_path):
+@pytest.mark.parametrize("exchange", ["consistent", "delayed"])
+def test_event_sets_an_unconnected_input_at_its_time(test_fmus, tmp_path, exchange):
     text = f"""
         [experiment]
         stop = 1.0
         step = 0.1
+        exchange = "{exchange}"
         [components.int]
         fmu = "{test_fmus['auvcosim_test_integrator']}"
         [[events]]

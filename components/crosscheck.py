@@ -45,7 +45,8 @@ def write_case(model: str, name: str, result: CaseResult, outdir: Path) -> Path:
     _write_csv(folder / f"{model}_in.csv", result.input_names, result.inputs)
     _write_csv(folder / f"{model}_ref.csv", result.output_names, result.reference)
     start, stop, step = result.experiment
-    (folder / f"{model}_ref.opt").write_text(f"StartTime,{start!r}\nStopTime,{stop!r}\nStepSize,{step!r}\nRelTol,1e-06\n")
+    options = f"StartTime,{start!r}\nStopTime,{stop!r}\nStepSize,{step!r}\nRelTol,1e-06\n"
+    (folder / f"{model}_ref.opt").write_text(options)
     return folder
 
 
@@ -54,7 +55,8 @@ def write_all(outdir: Path) -> list[Path]:
     folders = []
     for module in map(importlib.import_module, CASE_MODULES):
         for name in module.CASES:
-            folders.append(write_case(module.MODEL_NAME, name, module.simulate_case(name), Path(outdir) / module.MODEL_NAME))
+            model = module.MODEL_NAME
+            folders.append(write_case(model, name, module.simulate_case(name), Path(outdir) / model))
     return folders
 
 

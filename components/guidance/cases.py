@@ -58,8 +58,8 @@ def simulate_case(name: str) -> CaseResult:
         reference.append((t, *(values["status" if n == "plan_status" else n] for n in OUTPUT_NAMES)))
         if k == steps:
             break
-        commands = ControllerInputs(**{n: measured[n] for n in ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "z")},
-                                    psi_d=out.psi_d, theta_d=out.theta_d, z_d=out.z_d, u_d=out.u_d)
+        state = {n: measured[n] for n in ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "z")}
+        commands = ControllerInputs(**state, psi_d=out.psi_d, theta_d=out.theta_d, z_d=out.z_d, u_d=out.u_d)
         delta_r, delta_s, n = controller.outputs(commands)
         guidance.advance(STEP)
         controller.advance(t, STEP, commands)

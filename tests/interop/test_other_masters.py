@@ -247,7 +247,8 @@ def docking(built_fmus, tmp_path_factory) -> dict[str, dict[str, np.ndarray]]:
     """examples/docking.toml (Jacobi) cut at 720 s, in every master and in ours with each one's conventions."""
     text = (ROOT / "examples" / "docking.toml").read_text().replace("../fmus/", f"{built_fmus}/")
     assert 'algorithm = "jacobi"' in text
-    wiring = write_wiring(tmp_path_factory.mktemp("docking") / "docking.toml", text.replace("stop = 1200.0", "stop = 720.0"))
+    text = text.replace("stop = 1200.0", "stop = 720.0")
+    wiring = write_wiring(tmp_path_factory.mktemp("docking") / "docking.toml", text)
     return in_fresh_process(wiring, DOCKING, masters=("ours", "ours-as-libcosim", "ours-as-fmpy", "libcosim",
                                                        "fmpy-strings"))
 

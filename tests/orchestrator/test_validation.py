@@ -63,5 +63,5 @@ def test_bad_tables_are_named_with_what_is_wrong(test_fmus, tmp_path, inputs, re
 
 def test_a_string_variable_cannot_be_a_column(built_fmus, tmp_path):
     files = write_tables(tmp_path, '"time","x"\n0.0,0.0\n1.0,1.0\n', '"time","obstacles_json"\n0.0,0.0\n1.0,1.0\n')
-    with pytest.raises(UserError, match="column 'obstacles_json' is a String variable; Cross-Check tables hold numbers"):
+    with pytest.raises(UserError, match="'obstacles_json' is a String variable; Cross-Check tables hold numbers"):
         validate(built_fmus / "AuvGuidance.fmu", *files)

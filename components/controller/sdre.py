@@ -36,6 +36,8 @@ import numpy as np
 from scipy.linalg import LinAlgError, solve_continuous_are
 from scipy.linalg.lapack import dsyev
 
+from .care_kernels import PRODUCT, RESIDUAL
+
 Vector = tuple[float, ...]
 Matrix = tuple[Vector, ...]
 # The inverse of a Lyapunov operator X -> A_c^T X + X A_c, acting on the upper triangle of X (row by
@@ -85,20 +87,16 @@ class SdreSolver:
         self._Q = tuple(float(q) for q in Q)
         self._R_inv = 1.0 / float(R)
         n = len(Q)
-        if n < 2:
-            raise ValueError(f"SdreSolver needs at least 2 states, got Q = {Q!r}")
+        if n not in RESIDUAL:
+            raise ValueError(f"SdreSolver solves for 2 to 4 states, got Q = {Q!r}")
         self._n = n
+        self._residual = RESIDUAL[n]   # Res(P), upper triangle (care_kernels.py)
+        self._product = PRODUCT[n]     # the inverse Lyapunov operator times a residual
         self._pairs = [(i, j) for i in range(n) for j in range(i, n)]   # the upper triangle, row by row
         index = {}
         for e, (i, j) in enumerate(self._pairs):
             index[i, j] = index[j, i] = e
         self._rows = [itemgetter(*(index[i, j] for j in range(n))) for i in range(n)]   # P's rows from p
-        # Res(P) from F = A^T P (flat, n by n) and P B
-        self._upper = itemgetter(*(i * n + j for i, j in self._pairs))
-        self._lower = itemgetter(*(j * n + i for i, j in self._pairs))
-        self._first = itemgetter(*(i for i, _ in self._pairs))
-        self._second = itemgetter(*(j for _, j in self._pairs))
-        self._Q_packed = tuple(self._Q[i] if i == j else 0.0 for i, j in self._pairs)
         # equation (i, j) of A_c^T X + X A_c: A_c[k][i] multiplies X[k][j], A_c[k][j] multiplies X[i][k]
         self._terms = [tuple((k, index[k, j], index[i, k]) for k in range(n)) for i, j in self._pairs]
         # the argument that a converged P > 0 is scipy's stabilizing solution needs Q_x > 0
@@ -124,7 +122,7 @@ class SdreSolver:
                 inverse: Inverse | None) -> tuple[Vector, Inverse] | None:
         """Corrections from the start p until one is below _TOLERANCE of P: (P, inverse used), or None."""
         previous = math.inf   # the last correction's size with the same inverse
-        columns = tuple(zip(*A))
+        Q, r = self._Q, self._R_inv
         scale = sum(map(abs, p))   # sizes in the 1-norm of P's upper triangle; it drifts little within a solve
         for _ in range(_MAX_CORRECTIONS):
             if inverse is None:
@@ -132,8 +130,7 @@ class SdreSolver:
                 if inverse is None:
                     return None
                 previous = math.inf
-            residual = self._residual(columns, b, p)
-            correction = [sum(map(mul, row, residual)) for row in inverse]
+            correction = self._product(inverse, self._residual(A, b, p, Q, r))
             p = tuple(map(sub, p, correction))
             size = sum(map(abs, correction))
             if not size < math.inf:   # NaN or inf
@@ -151,15 +148,6 @@ class SdreSolver:
 
     def _gain_vector(self, P: list[Vector], b: Sequence[float]) -> list[float]:
         return [sum(map(mul, row, b)) for row in P]
-
-    def _residual(self, columns: Matrix, b: Sequence[float], p: Vector) -> list[float]:
-        """Res(P), upper triangle, for A given by its columns: A^T P + P A - (P B)(P B)^T / R + Q."""
-        P = [row(p) for row in self._rows]
-        PB = [sum(map(mul, row, b)) for row in P]
-        F = [sum(map(mul, column, row)) for column in columns for row in P]   # A^T P, P symmetric
-        r = self._R_inv
-        return [u + l + q - r * s * t for u, l, q, s, t in
-                zip(self._upper(F), self._lower(F), self._Q_packed, self._first(PB), self._second(PB))]
 
     def _lyapunov_inverse(self, A: Sequence[Sequence[float]], b: Sequence[float], p: Vector) -> Inverse | None:
         """The inverse of the Lyapunov operator X -> A_c^T X + X A_c at A_c = A - B K(P)."""

@@ -5,6 +5,7 @@ import pytest
 from scipy.linalg import solve_continuous_are
 
 from auv_cosim.components.controller import AuvController, ControllerInputs, ControllerParameters
+from auv_cosim.components.controller.care_kernels import PRODUCT, RESIDUAL
 from auv_cosim.components.controller.sdre import SdreSolver
 from auv_cosim.components.controller.study import Case, case_run
 
@@ -17,6 +18,26 @@ def scipy_P(A, B, Q, R):
 
 def relative_error(solver, solution, reference):
     return np.abs(np.array(solver._full(solution.P)) - reference).max() / np.abs(reference).max()
+
+
+@pytest.mark.parametrize("n", [2, 3, 4])
+def test_the_written_out_kernels_compute_the_care_residual_and_the_product(n):
+    rng = np.random.default_rng(n)
+    A, b, Q, r = rng.normal(size=(n, n)), rng.normal(size=n), rng.uniform(0.1, 2.0, n), 0.7
+    P = rng.normal(size=(n, n))
+    P = P + P.T
+    upper = np.triu_indices(n)
+    residual = A.T @ P + P @ A - r * np.outer(P @ b, P @ b) + np.diag(Q)   # eq. (3.54)
+    found = RESIDUAL[n](A.tolist(), b.tolist(), tuple(P[upper]), tuple(Q), r)
+    np.testing.assert_allclose(found, residual[upper], rtol=1e-13, atol=1e-13 * np.abs(residual).max())
+    m = n * (n + 1) // 2
+    M, x = rng.normal(size=(m, m)), rng.normal(size=m)
+    np.testing.assert_allclose(PRODUCT[n](M.tolist(), x.tolist()), M @ x, rtol=1e-13, atol=1e-13 * np.abs(M).max())
+
+
+def test_the_solver_names_the_state_counts_it_solves_for():
+    with pytest.raises(ValueError, match="2 to 4 states, got Q = \\(1.0, 1.0, 1.0, 1.0, 1.0\\)"):
+        SdreSolver((1.0,) * 5, 1.0)
 
 
 def random_walk(n, controllable, seed, steps=150):

@@ -24,6 +24,10 @@ UNITS = {"heading": ("heading", "deg", "rudder"), "depth": ("depth", "m", "stern
 LAW_NAMES = {"smc": "SMC", "hosmc": "HOSMC", "sdre": "SDRE", "sdre_hosmc": "SDRE-HOSMC",
              "hosmc_3_44b": "HOSMC (3.44b)", "sdre_hosmc_3_44b": "SDRE-HOSMC (3.44b)", "smc_5_9": "SMC (5.9)"}
 
+# the switching each law uses whatever the `switching` parameter says (loop.py): only SMC reads it
+FIXED_SWITCHING = {"hosmc": "super-twisting", "sdre_hosmc": "super-twisting", "sdre": "none",
+                   "hosmc_3_44b": "sign (3.44b)", "sdre_hosmc_3_44b": "sign (3.44b)", "smc_5_9": "sat (5.9)"}
+
 # our law -> the thesis's law whose published numbers it stands beside: 3.44b is the thesis's HOSMC as printed
 THESIS_COUNTERPART = {"hosmc_3_44b": "hosmc", "sdre_hosmc_3_44b": "sdre_hosmc"}
 
@@ -51,7 +55,7 @@ def case_table(metrics: pd.DataFrame, subsystem: str) -> str:
     for _, m in selected.iterrows():
         law = THESIS_COUNTERPART.get(m["law"], m["law"])
         thesis = CASE_II_NOISE[subsystem].get(law) if m["noise"] and m["switching"] == "tanh" else None
-        rows.append([LAW_NAMES[m["law"]], m["switching"], "yes" if m["noise"] else "no",
+        rows.append([LAW_NAMES[m["law"]], FIXED_SWITCHING.get(m["law"], m["switching"]), "yes" if m["noise"] else "no",
                      m["rms_output"], thesis[0] if thesis else None, m["rms_actuator"], thesis[1] if thesis else None,
                      m["total_variation"], m["sign_change_rate"], m["overshoot"], m["settling_time"]])
     return markdown(header, rows)

@@ -16,12 +16,15 @@ from typing import Any
 from auv_cosim.orchestrator.errors import UserError
 from auv_cosim.orchestrator.system import System, find_component, parameter_values
 
-from ..mission.arrival import Arrival
+from ..mission.arrival import UPSTREAM_PLANES, Arrival
 
 PLANT_OUTPUTS = ("x", "y", "z", "psi", "theta", "u")
 GUIDANCE_OUTPUTS = ("psi_d", "theta_d", "u_d", "cross_track_error")
+# what the RMS track error reads, in rms_track_error's order; a guidance without them all gets NaN
+TRACK_OUTPUTS = ("phase", "cross_track_error", "vertical_track_error")
 ARRIVAL_FIELDS = tuple(f.name for f in dataclasses.fields(Arrival))  # time, dx, ..., speed
-_ARRIVAL_UNITS = {"time": "s", "dpsi": "rad", "dtheta": "rad", "speed": "m/s"}
+UPSTREAM_FIELDS = ("lateral", "vertical", "dpsi", "dtheta")
+_UNITS = {"time": "s", "dpsi": "rad", "dtheta": "rad", "speed": "m/s"}
 
 
 def roles(system: System) -> tuple[str, str] | None:
@@ -54,43 +57,82 @@ def draw_figures(csv: Path, system: System, out_dir: Path) -> list[Path]:
     return draw_docking(pd.read_csv(csv), _guidance_parameters(system, guidance), out_dir, plant, guidance)
 
 
-class DockingMetric:
-    """`[metrics] docking = true`: the errors where the vehicle crosses the docking plane
-    (components/mission/arrival.py), NaN when it never crossed."""
+def upstream_column(before: float, name: str) -> str:
+    """The summary column of an error at the plane ``before`` m short of the dock, e.g. docking.at100.lateral."""
+    return f"docking.at{before:g}.{name}"
 
-    def parse(self, fail: Any, value: Any, system: System) -> bool:
+
+class DockingMetric:
+    """`[metrics] docking = true`: the errors where the vehicle crosses the docking plane, how far past
+    the dock the run stopped, the errors at the upstream planes and the RMS track error over docking
+    preparation (components/mission/arrival.py); NaN where the vehicle never got there.
+
+    Its settings name the upstream planes, so that a sweep's stored cases measured with others are
+    measured again."""
+
+    def parse(self, fail: Any, value: Any, system: System) -> dict[str, list[float]] | bool:
         if not isinstance(value, bool):
             raise fail(f"expected true or false, got {value!r}")
         if value and roles(system) is None:
             raise fail(f"needs {_requirement()}")
-        return value
+        return {"upstream": list(UPSTREAM_PLANES)} if value else False
 
-    def columns(self, enabled: bool) -> list[str]:
-        return [f"docking.{name}" for name in ARRIVAL_FIELDS] if enabled else []
-
-    def main_columns(self, enabled: bool) -> list[str]:
-        """The miss as lateral and vertical, not again in NED."""
-        return [c for c in self.columns(enabled) if c not in ("docking.dx", "docking.dy", "docking.dz")]
-
-    def units(self, enabled: bool) -> dict[str, str]:
-        return {f"docking.{name}": _ARRIVAL_UNITS.get(name, "m") for name in ARRIVAL_FIELDS} if enabled else {}
-
-    def signals(self, enabled: bool, system: System) -> list[str]:
-        if not enabled:
+    def columns(self, settings: Any) -> list[str]:
+        if not settings:
             return []
-        plant, _ = roles(system)
-        return [f"{plant}.{v}" for v in PLANT_OUTPUTS]
+        return ([f"docking.{name}" for name in ARRIVAL_FIELDS] + ["docking.along", "docking.rms_track"]
+                + [upstream_column(d, name) for d in _planes(settings) for name in UPSTREAM_FIELDS])
 
-    def measure(self, enabled: bool, data: Any, system: System) -> dict[str, float]:
-        if not enabled:
+    def main_columns(self, settings: Any) -> list[str]:
+        """The miss as lateral, along-track and vertical, not again in NED, and the track error."""
+        return [f"docking.{name}" for name in ("lateral", "along", "vertical", "dpsi", "dtheta", "rms_track")
+                ] if settings else []
+
+    def units(self, settings: Any) -> dict[str, str]:
+        return {c: _UNITS.get(c.rsplit(".", 1)[1], "m") for c in self.columns(settings)}
+
+    def signals(self, settings: Any, system: System) -> list[str]:
+        if not settings:
+            return []
+        plant, guidance = roles(system)
+        return [f"{plant}.{v}" for v in PLANT_OUTPUTS] + [f"{guidance}.{v}" for v in _track_outputs(system, guidance)]
+
+    def measure(self, settings: Any, data: Any, system: System) -> dict[str, float]:
+        if not settings:
             return {}
         from ..guidance.geometry import DockingGeometry
+        from ..guidance.mission import Phase
+        from ..mission.arrival import along_axis, rms_track_error
         from ..mission.figures import arrival_of
 
         plant, guidance = roles(system)
         params = _guidance_parameters(system, guidance)
-        arrival = arrival_of(data, DockingGeometry.from_nodes(params.node1, params.node2, params.node3), plant)
-        return {f"docking.{name}": float(getattr(arrival, name)) if arrival else math.nan for name in ARRIVAL_FIELDS}
+        geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
+        dock, axis = tuple(geometry.dock), tuple(geometry.axis)
+        arrival = arrival_of(data, geometry, plant)
+        metrics = {f"docking.{name}": float(getattr(arrival, name)) if arrival else math.nan
+                   for name in ARRIVAL_FIELDS}
+        last = data.iloc[-1]
+        metrics["docking.along"] = along_axis(*(float(last[f"{plant}.{v}"]) for v in "xyz"), dock, axis)
+        track = _track_outputs(system, guidance)
+        metrics["docking.rms_track"] = rms_track_error(
+            *(data[f"{guidance}.{v}"].to_numpy() for v in track), stage=Phase.DOCKING_PREPARATION) \
+            if track else math.nan
+        for before in _planes(settings):
+            upstream = arrival_of(data, geometry, plant, before)
+            metrics.update({upstream_column(before, name): float(getattr(upstream, name)) if upstream else math.nan
+                            for name in UPSTREAM_FIELDS})
+        return metrics
+
+
+def _planes(settings: Any) -> list[float]:
+    return settings["upstream"] if isinstance(settings, dict) else list(UPSTREAM_PLANES)
+
+
+def _track_outputs(system: System, guidance: str) -> tuple[str, ...]:
+    """TRACK_OUTPUTS if the guidance has them all, else ()."""
+    outputs = set(system.infos[guidance].names("output"))
+    return TRACK_OUTPUTS if set(TRACK_OUTPUTS) <= outputs else ()
 
 
 DOCKING_METRIC = DockingMetric()

@@ -139,38 +139,59 @@ def _chapter4(out: Path) -> list[str]:
 
 
 def _docking(result: CampaignResult) -> list[tuple[dict[str, Any], dict[str, float]]]:
-    """(settings, docking metrics in cm and deg) of every case, from the campaign's summary."""
-    rows = []
-    for case, (_, row) in zip(result.campaign.cases, result.summary.iterrows()):
-        rows.append((case.settings, {
-            "dx": row["docking.dx"] * 100, "dy": row["docking.dy"] * 100, "dz": row["docking.dz"] * 100,
-            "lateral": row["docking.lateral"] * 100, "vertical": row["docking.vertical"] * 100,
-            "dpsi": math.degrees(row["docking.dpsi"]), "dtheta": math.degrees(row["docking.dtheta"]),
-            "time": row["docking.time"]}))
-    return rows
+    """(settings, docking metrics in cm and deg, named without "docking.") of every case, from the
+    campaign's summary."""
+    from .docking import DOCKING_METRIC
+
+    scale = {"m": 100.0, "rad": 180.0 / math.pi}
+    units = DOCKING_METRIC.units(True)
+    return [(case.settings, {column.split(".", 1)[1]: float(row[column]) * scale.get(unit, 1.0)
+                             for column, unit in units.items()})
+            for case, (_, row) in zip(result.campaign.cases, result.summary.iterrows())]
+
+
+def guidance_profile(settings: dict[str, Any]) -> str:
+    """The case's AuvGuidance profile: `tuned` unless the campaign sets another."""
+    return str(settings.get("guidance.profile", "tuned"))
+
+
+def docking_sections(matrix: list[tuple[dict[str, Any], dict[str, float]]]) -> list[str]:
+    """The like-for-like tables of the docking matrix: the maxima of each guidance profile and speed
+    profile beside the thesis's, then per profile the tests at the dock and upstream."""
+    from ..mission.tables import SPEEDS, TABLE_NUMBERS, docking_table, maxima_table, upstream_table
+
+    results: dict[tuple[str, str], list[dict[str, float]]] = {}
+    for settings, errors in matrix:
+        results.setdefault((guidance_profile(settings), str(settings["guidance.speed_profile"])), []).append(errors)
+    results = dict(sorted(results.items(), key=lambda item: (item[0][0] != "thesis", item[0])))
+    parts = ["### Maxima over the 9 tests, beside the thesis's\n", maxima_table(results)]
+    for (profile, speed), tests in results.items():
+        parts += [f"### Guidance profile `{profile}`, {SPEEDS[speed]}: at the dock (thesis Table "
+                  f"{TABLE_NUMBERS[speed]})\n",
+                  docking_table(tests, speed),
+                  f"### Guidance profile `{profile}`, {SPEEDS[speed]}: upstream and along the path\n",
+                  upstream_table(tests)]
+    return parts
 
 
 def _chapter5(out: Path, matrix: CampaignResult, currents: CampaignResult, laws: CampaignResult) -> list[str]:
     from ..controller.table import markdown
+    from ..mission.arrival import UPSTREAM_PLANES
     from ..mission.figures import draw_docking
     from ..mission.guidance_figures import draw_guidance_figures
-    from ..mission.tables import docking_table
     from ..slaves.guidance import guidance_parameters
 
     out.mkdir(parents=True, exist_ok=True)
-    by_profile: dict[str, list[dict[str, float]]] = {"constant": [], "converging": []}
-    for settings, errors in _docking(matrix):
-        by_profile[str(settings["guidance.speed_profile"])].append(errors)
     law_figures = draw_guidance_figures(out)
     figures: list[Path] = []
-    drawn: set[str] = set()
+    drawn: set[tuple[str, str]] = set()
     for settings, frame in _cases(matrix):
-        profile = str(settings["guidance.speed_profile"])
-        if profile not in drawn:  # test 1 of each profile, like the thesis's figures
-            drawn.add(profile)
+        key = (guidance_profile(settings), str(settings["guidance.speed_profile"]))
+        if key not in drawn:  # test 1 of each profile, like the thesis's figures
+            drawn.add(key)
             values = {**matrix.campaign.wiring.components["guidance"].parameters,
                       **{key.split(".", 1)[1]: value for key, value in settings.items() if key.startswith("guidance.")}}
-            figures += draw_docking(frame, guidance_parameters(values), out / f"test1_{profile}")
+            figures += draw_docking(frame, guidance_parameters(values), out / f"test1_{key[0]}_{key[1]}")
     current_rows = []
     for settings, e in _docking(currents):
         north, east = float(settings.get("plant.current_north", 0.0)), float(settings.get("plant.current_east", 0.0))
@@ -181,24 +202,29 @@ def _chapter5(out: Path, matrix: CampaignResult, currents: CampaignResult, laws:
         by_law.setdefault(str(settings["controller.heading_law"]), []).append(e)
     law_table = [[law, *(max(abs(e[k]) for e in errors) for k in ("lateral", "vertical", "dpsi", "dtheta"))]
                  for law, errors in by_law.items()]
+    near, far = sorted(UPSTREAM_PLANES)
     return [
         "## Chapter 5: the docking mission\n",
-        "Errors are measured where the vehicle crosses the docking plane (through the dock N3, normal to the "
-        "approach axis), interpolated between communication points (components/mission/arrival.py): the along-axis "
-        "error is zero there by definition, so dx = 0 for our dock, whose axis points north; dy is the lateral and dz "
-        "the vertical miss. The 9 starts lie 490 m from the dock, 10 and 20 deg either side of the approach axis at "
-        "10 m and 30 m depth, and one on the axis (examples/campaigns/docking_matrix.toml). Targets: |dpsi|, "
-        "|dtheta| <= 1 deg, lateral and vertical <= 2 cm.\n",
-        "### Constant speed 1.3 m/s (thesis Table 5.3)\n", docking_table(by_profile["constant"], "constant"),
-        "### Speed converging from 1.3 to 0.5 m/s (thesis Table 5.4)\n",
-        docking_table(by_profile["converging"], "converging"),
-        "### Ocean current of 0.2 m/s from 8 directions (test 1's start, constant speed; not in the thesis)\n",
+        "Like for like with the thesis's Tables 5.3/5.4 (docs/docking.md gives the definitions and why): Δx is the "
+        "lateral and Δz the vertical miss (positive to starboard of and below the dock's axis), Δψ and Δθ the "
+        "heading and pitch errors against the axis, all where the vehicle crosses the docking plane through the "
+        "dock N3, interpolated between communication points; Δy is how far past N3 along the axis the vehicle is "
+        "where the run stopped (the first communication point past the plane). The same miss and angles at the "
+        f"planes {far:g} m and {near:g} m short of the dock, and the RMS of the guidance's distance from its "
+        "predefined path over docking preparation (components/mission/arrival.py). The guidance profile `thesis` "
+        "flies chapter 4's path without our run-in and smoothing, by plain LOS; `tuned` is our default "
+        "(docs/guidance.md). The 9 starts are ours, not the thesis's (it does not print its own): 490 m from the dock, "
+        "inside the docking region, 10 and 20 deg either side of the approach axis at 10 m and 30 m depth (4 "
+        "mirrored pairs) and one on the axis (examples/campaigns/docking_matrix.toml).\n",
+        *docking_sections(_docking(matrix)),
+        "### Ocean current of 0.2 m/s from 8 directions (test 1's start, constant speed, `tuned`; not in the "
+        "thesis)\n",
         "With a cross current the vehicle crabs: its heading differs from the axis by asin(0.2/1.3) = 8.8 deg "
         "while its track stays on the axis (integral LOS, docs/guidance.md). Target: lateral <= 10 cm.\n",
         markdown(["current from (deg)", "lateral (cm)", "vertical (cm)", "dpsi (deg)", "dtheta (deg)",
                   "arrival (s)"], current_rows),
-        "### Each control law over the 9 starts, constant speed (max abs errors)\n",
+        "### Each control law over the 9 starts, constant speed, `tuned` (max abs errors at the dock)\n",
         markdown(["law", "lateral (cm)", "vertical (cm)", "dpsi (deg)", "dtheta (deg)"], law_table),
         "### Figures of the guidance laws, from the cores (thesis figures 5.4-5.6)\n", _links(law_figures, out),
-        "### Figures (test 1)\n", _links(figures, out),
+        "### Figures (test 1 of each profile)\n", _links(figures, out),
     ]

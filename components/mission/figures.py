@@ -47,10 +47,12 @@ def path_deviation(points: np.ndarray, path: np.ndarray) -> np.ndarray:
     return offsets[np.arange(len(points)), best]
 
 
-def arrival_of(data: pd.DataFrame, geometry: DockingGeometry, plant: str = "plant") -> Arrival | None:
+def arrival_of(data: pd.DataFrame, geometry: DockingGeometry, plant: str = "plant",
+               before: float = 0.0) -> Arrival | None:
+    """The errors at the docking plane of a run's results, or at the plane ``before`` m short of it."""
     return docking_plane_crossing(*(data[f"{plant}.{v}"].to_numpy() if v != "time" else data["time"].to_numpy()
                                     for v in ("time", "x", "y", "z", "psi", "theta", "u")),
-                                  tuple(geometry.dock), tuple(geometry.axis))
+                                  tuple(geometry.dock), tuple(geometry.axis), before)
 
 
 def draw_docking(data: pd.DataFrame, params: GuidanceParams, out_dir: Path, plant: str = "plant",

@@ -2,10 +2,13 @@
 
 The thesis's Delta x changes sign with Delta psi in its mirrored pairs of
 starts and its Delta y is positive in all 18 rows: Delta x is the lateral
-error and Delta y the along-track one, where the run stopped. Ours are taken
-where the vehicle crosses the docking plane (components/mission/arrival.py),
-so our along-track error is 0 by that definition; the tables say so rather
-than set our NED dx beside the thesis's lateral Delta x.
+error and Delta y the along-track one. Ours (components/mission/arrival.py):
+lateral, vertical and the angles where the vehicle crosses the docking plane,
+along-track how far past the dock the run stopped.
+
+Each table takes, per test, a mapping of our errors in cm and deg, named as the
+docking metric's columns without their ``docking.`` prefix (``lateral``,
+``along``, ``at100.dpsi``, ``rms_track``, ...; NaN: not measured).
 """
 
 from __future__ import annotations
@@ -14,30 +17,75 @@ import math
 from collections.abc import Mapping, Sequence
 
 from ..controller.table import markdown
+from .arrival import UPSTREAM_PLANES
 from .thesis_results import TABLE_5_3, TABLE_5_3_MEAN, TABLE_5_4, TABLE_5_4_MEAN
 
 THESIS = {"constant": (TABLE_5_3, TABLE_5_3_MEAN), "converging": (TABLE_5_4, TABLE_5_4_MEAN)}
+SPEEDS = {"constant": "constant 1.3 m/s", "converging": "1.3 -> 0.5 m/s"}
+TABLE_NUMBERS = {"constant": "5.3", "converging": "5.4"}
 
-# ours, in the thesis's column order: lateral, along-track (0 at the plane), vertical, heading, pitch
-KEYS = ("lateral", "along", "vertical", "dpsi", "dtheta")
+Errors = Mapping[str, float]
+
+# ours, in the thesis's column order: Delta x lateral, Delta y along-track, Delta z, Delta psi, Delta theta
+DOCK_KEYS = ("lateral", "along", "vertical", "dpsi", "dtheta")
+DOCK_HEADER = ["Δx lateral (cm)", "Δy along (cm)", "Δz (cm)", "Δψ (deg)", "Δθ (deg)"]
+UPSTREAM_KEYS = ("lateral", "vertical", "dpsi", "dtheta")
 
 
-def _row(errors: Mapping[str, float]) -> list[float | None]:
-    values = [errors[k] if k != "along" else 0.0 for k in KEYS]
-    return [None] * 5 if any(math.isnan(v) for v in values) else values
+def _values(errors: Errors, keys: Sequence[str]) -> list[float | None]:
+    values = [errors[k] for k in keys]
+    return [None if math.isnan(v) else v for v in values]
 
 
-def docking_table(arrivals: Sequence[Mapping[str, float]], profile: str) -> str:
-    """Per test: our lateral, along-track, vertical (cm), dpsi, dtheta (deg) beside the thesis's
-    Delta x, Delta y, Delta z, Delta psi, Delta theta, and the means and maxima. ``arrivals`` holds per
-    test the errors in those units (NaN: the vehicle did not arrive)."""
-    thesis, thesis_mean = THESIS[profile]
-    header = ["test", "lateral (cm)", "along-track (cm)", "vertical (cm)", "dpsi (deg)", "dtheta (deg)",
-              "thesis Δx lateral", "thesis Δy along", "thesis Δz", "thesis Δψ", "thesis Δθ"]
-    rows = [[i + 1, *_row(a), *thesis[i]] for i, a in enumerate(arrivals)]
-    ours = [r for r in map(_row, arrivals) if r[0] is not None]
-    mean = [sum(r[k] for r in ours) / len(ours) for k in range(5)] if ours else [None] * 5
-    rows.append(["mean", *mean, *thesis_mean])
-    worst = [max(abs(r[k]) for r in ours) for k in range(5)] if ours else [None] * 5
-    rows.append(["max abs", *worst, *(max(abs(t[k]) for t in thesis) for k in range(5))])
+def _max_abs(rows: Sequence[Errors], key: str) -> float | None:
+    values = [abs(r[key]) for r in rows if not math.isnan(r[key])]
+    return max(values) if values else None
+
+
+def _mean(rows: Sequence[Errors], key: str) -> float | None:
+    values = [r[key] for r in rows if not math.isnan(r[key])]
+    return sum(values) / len(values) if values else None
+
+
+def docking_table(tests: Sequence[Errors], speed: str) -> str:
+    """Per test: our Delta x (lateral), Delta y (along-track), Delta z (cm), Delta psi, Delta theta (deg)
+    beside the thesis's, then the means and the maxima of the absolute values."""
+    thesis, thesis_mean = THESIS[speed]
+    header = ["test", *DOCK_HEADER, *(f"thesis {h.split(' ')[0]}" for h in DOCK_HEADER)]
+    rows = [[i + 1, *_values(e, DOCK_KEYS), *thesis[i]] for i, e in enumerate(tests)]
+    rows.append(["mean", *(_mean(tests, k) for k in DOCK_KEYS), *thesis_mean])
+    rows.append(["max abs", *(_max_abs(tests, k) for k in DOCK_KEYS),
+                 *(max(abs(t[k]) for t in thesis) for k in range(5))])
+    return markdown(header, rows)
+
+
+def upstream_table(tests: Sequence[Errors]) -> str:
+    """Per test: the lateral and vertical offsets from the dock's axis (cm) and the heading and pitch
+    errors (deg) at each upstream plane, farthest first, and the RMS track error (cm)."""
+    planes = sorted(UPSTREAM_PLANES, reverse=True)
+    header = ["test", *(f"{h} at {d:g} m" for d in planes for h in ("lateral (cm)", "vertical (cm)", "Δψ (deg)",
+                                                                     "Δθ (deg)")), "RMS track (cm)"]
+    keys = [f"at{d:g}.{k}" for d in planes for k in UPSTREAM_KEYS] + ["rms_track"]
+    rows = [[i + 1, *_values(e, keys)] for i, e in enumerate(tests)]
+    rows.append(["max abs", *(_max_abs(tests, k) for k in keys)])
+    return markdown(header, rows)
+
+
+def maxima_table(results: Mapping[tuple[str, str], Sequence[Errors]]) -> str:
+    """Per speed profile, the thesis's maxima over its 9 tests, then ours per guidance profile (the keys
+    of ``results`` are (guidance profile, speed profile)): at the dock, at the upstream planes, and the
+    largest RMS track error."""
+    planes = sorted(UPSTREAM_PLANES, reverse=True)
+    upstream = [f"at{d:g}.{k}" for d in planes for k in ("lateral", "dpsi")]
+    header = ["speed", "source", *DOCK_HEADER,
+              *(f"{h} at {d:g} m" for d in planes for h in ("lateral (cm)", "Δψ (deg)")), "RMS track (cm)"]
+    rows = []
+    for speed, label in SPEEDS.items():
+        thesis = THESIS[speed][0]
+        rows.append([label, f"thesis, Table {TABLE_NUMBERS[speed]}",
+                     *(max(abs(t[k]) for t in thesis) for k in range(5)), *[None] * (len(upstream) + 1)])
+        for (profile, of_speed), tests in results.items():
+            if of_speed == speed:
+                rows.append([label, f"ours, `{profile}`",
+                             *(_max_abs(tests, k) for k in (*DOCK_KEYS, *upstream, "rms_track"))])
     return markdown(header, rows)

@@ -50,3 +50,10 @@ def test_docking_metrics_are_the_arrival_at_the_docking_plane_and_a_failed_missi
     assert case["docking.time"] <= case["end_time"]
     assert abs(case["docking.lateral"]) < 0.05 and abs(case["docking.vertical"]) < 0.05
     assert case["docking.speed"] == pytest.approx(1.3, abs=0.05)
+    # where the run stopped: at the first communication point past the docking plane
+    assert 0.0 <= case["docking.along"] < 1.35 * 0.05
+    at100 = arrival_of(data, DockingGeometry.from_nodes((-250, -80, 20), (-250, 80, 20), (0, 0, 20)), before=100.0)
+    assert case["docking.at100.lateral"] == at100.lateral and at100.time < case["docking.time"]
+    docking = data[data["guidance.phase"] == 1]
+    assert case["docking.rms_track"] == pytest.approx(
+        (docking["guidance.cross_track_error"] ** 2 + docking["guidance.vertical_track_error"] ** 2).mean() ** 0.5)

@@ -9,7 +9,10 @@ On controller inputs replayed from two closed loops, it measures
       same health check (the first BASELINE calls); the SDC matrices are
       built beforehand;
   (2) the controller core step, outputs() + advance(), both fin loops on the
-      law and the surge loop, for SDRE and SDRE-HOSMC, with either solver.
+      law and the surge loop, for SDRE and SDRE-HOSMC, with either solver,
+      and with ``--against REV`` also with the warm-started solver of
+      components/controller/sdre.py at git revision REV, timed right after
+      this tree's (a before/after of a change to the solver).
 
 Inputs: the docking mission (examples/docking.toml, the first 300 s, SMC laws,
 through the orchestrator as in benchmarks/run.py; depth_mode "pitch") and the
@@ -24,7 +27,9 @@ yardstick (7 us per step on a quiet machine).
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -36,6 +41,7 @@ import pandas as pd  # noqa: E402
 
 from run import FMUS, ROOT, STOP, WIRING, _met, best, controller_inputs, table  # noqa: E402
 
+from auv_cosim.components.controller import loop as fin_loop  # noqa: E402
 from auv_cosim.components.controller.controller import AuvController  # noqa: E402
 from auv_cosim.components.controller.parameters import ControllerInputs, ControllerParameters  # noqa: E402
 from auv_cosim.components.controller.sdre import SdreSolver  # noqa: E402
@@ -95,6 +101,19 @@ def solve_alone(loop, inputs: list[ControllerInputs]) -> dict[str, float]:
             "calls": n}
 
 
+def solver_at(revision: str) -> type[SdreSolver]:
+    """The SdreSolver class of components/controller/sdre.py at a git revision, its relative imports from this tree."""
+    source = subprocess.run(["git", "-C", str(ROOT), "show", f"{revision}:components/controller/sdre.py"],
+                            capture_output=True, text=True)
+    if source.returncode != 0:
+        sys.exit(f"benchmarks: --against {revision}: {source.stderr.strip()}")
+    name = "auv_cosim.components.controller._sdre_at_revision"
+    spec = importlib.util.spec_from_loader(name, loader=None)
+    module = importlib.util.module_from_spec(spec)
+    exec(compile(source.stdout, f"{revision}:components/controller/sdre.py", "exec"), module.__dict__)
+    return module.SdreSolver
+
+
 def controller_step(parameters: ControllerParameters, inputs: list[ControllerInputs]) -> tuple[float, float]:
     """us per step: CPU time, wall-clock time (each the best of 3)."""
     def measure(clock) -> float:
@@ -110,7 +129,9 @@ def controller_step(parameters: ControllerParameters, inputs: list[ControllerInp
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "sdre.md", help="Markdown report")
+    parser.add_argument("--against", metavar="REV", help="also time the step with sdre.py at this git revision")
     args = parser.parse_args()
+    other = solver_at(args.against) if args.against else None
     if not (FMUS / "AuvController.fmu").is_file():
         sys.exit("benchmarks: build the FMUs first: auv-cosim build")
     load_before = os.getloadavg()
@@ -125,27 +146,38 @@ def main() -> int:
             solves.append([source, f"{loop.subsystem.name} ({len(loop.subsystem.states)})", f"{r['scipy']:.0f}",
                            f"{r['warm']:.1f}", f"{r['scipy'] / r['warm']:.0f}x", f"{r['scipy_calls']} of {r['calls']}"])
         smc = controller_step(ControllerParameters(depth_mode=mode), inputs)
-        steps.append([source, "SMC (yardstick)", "-", f"{smc[0]:.1f} / {smc[1]:.1f}", "-", "-"])
+        steps.append([source, "SMC (yardstick)", "-", *(["-"] if other else []), f"{smc[0]:.1f} / {smc[1]:.1f}", "-",
+                      "-"])
         for law, name in LAWS.items():
             parameters = ControllerParameters(heading_law=law, depth_law=law, depth_mode=mode)
             fast = controller_step(parameters, inputs)
+            against = []
+            if other is not None:
+                fin_loop.SdreSolver = other
+                try:
+                    at = controller_step(parameters, inputs)
+                finally:
+                    fin_loop.SdreSolver = SdreSolver
+                against = [f"{at[0]:.1f} / {at[1]:.1f}"]
             SdreSolver.solve = scipy_every_call
             try:
                 before = controller_step(parameters, inputs[:BASELINE])
             finally:
                 SdreSolver.solve = WARM_STARTED
-            steps.append([source, name, f"{before[0]:.0f} / {before[1]:.0f}", f"{fast[0]:.1f} / {fast[1]:.1f}",
+            steps.append([source, name, f"{before[0]:.0f} / {before[1]:.0f}", *against, f"{fast[0]:.1f} / {fast[1]:.1f}",
                           f"{before[0] / fast[0]:.0f}x", _met(fast[0] <= 100.0)])
     load_after = os.getloadavg()
     report = [
         "# Benchmark: the SDRE laws, best of 3\n",
         f"Machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}; load average (1, 5, 15 min) "
-        f"{_load(load_before)} before, {_load(load_after)} after. Run: `python benchmarks/sdre.py`.\n",
+        f"{_load(load_before)} before, {_load(load_after)} after. Run: `python benchmarks/sdre.py"
+        f"{' --against ' + args.against if args.against else ''}`.\n",
         "## (1) the Riccati solve alone, per fin loop (CPU us per call)\n",
         table(["inputs", "loop (states)", "scipy every call", "warm-started", "speed-up", "calls that needed scipy"],
               solves),
         "## (2) the controller core step, outputs + advance (us per step, CPU / wall clock)\n",
-        table(["inputs", "law", "scipy every step", "warm-started", "speed-up (CPU)", "<= 100 us (CPU)"], steps),
+        table(["inputs", "law", "scipy every step", *([f"warm-started at {args.against}"] if other else []),
+               "warm-started", "speed-up (CPU)", "<= 100 us (CPU)"], steps),
     ]
     args.out.write_text("\n".join(report), encoding="utf-8")
     print("\n".join(report))

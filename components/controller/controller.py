@@ -14,7 +14,7 @@ inputs)`` integrates the state over [t, t + h] with the inputs held.
 from __future__ import annotations
 
 import math
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from .loop import LoopGains, SlidingLoop
 from .parameters import ControllerInputs, ControllerParameters
@@ -26,6 +26,13 @@ def _gains(p: ControllerParameters, loop: str) -> LoopGains:
     names = ("poles", "K_sigma", "Phi", "sta_lambda", "sta_W", "Q", "R") + (("k_5_9", "Phi_5_9") if loop != "depth"
                                                                           else ())
     return LoopGains(*(getattr(p, f"{loop}_{name}") for name in names))
+
+
+def default_designs() -> list[tuple[Any, Any, tuple[float, ...]]]:
+    """(A, B, poles) of each loop's linear design under the default parameters: the gains that
+    the controller FMU's build places once (components/controller/design.py)."""
+    p = ControllerParameters()
+    return [(*s.linear(p.u0, p.coefficients), getattr(p, f"{s.name}_poles")) for s in (HEADING, DEPTH, PITCH)]
 
 
 class AuvController:

@@ -29,12 +29,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import cached_property
 from operator import add, itemgetter, mul, sub
+from types import ModuleType
 from typing import NamedTuple
 
 import numpy as np
-from scipy.linalg import LinAlgError, solve_continuous_are
-from scipy.linalg.lapack import dsyev
 
 from .care_kernels import PRODUCT, RESIDUAL
 
@@ -80,6 +80,22 @@ class SdreSolution(NamedTuple):
 _FAILED = SdreSolution(False, (), (), math.nan, math.nan, scipy=True)
 
 
+class _Scipy:
+    """scipy.linalg, imported on first use: 0.2 s of imports that a controller with sliding-mode laws
+    only never needs. A new SdreSolver asks for it at once, so that an FMU imports it while building
+    its core (after which components/fmi/slave.py orders the exit handlers again)."""
+
+    @cached_property
+    def linalg(self) -> ModuleType:
+        import scipy.linalg
+        import scipy.linalg.lapack
+
+        return scipy.linalg
+
+
+_scipy = _Scipy()
+
+
 class SdreSolver:
     """CARE solver for one subsystem with fixed weights Q_x = diag(Q), Q_u = R; holds no state."""
 
@@ -103,6 +119,7 @@ class SdreSolver:
         self._fast = all(q > 0.0 for q in self._Q)
         self._scipy_Q = np.diag(np.asarray(Q, dtype=float))
         self._scipy_R = np.array([[float(R)]])
+        _scipy.linalg  # imported now, not at the first solve: see _Scipy
 
     def solve(self, A: Sequence[Sequence[float]], B: Sequence[float],
               warm: SdreSolution | None = None) -> SdreSolution:
@@ -166,9 +183,10 @@ class SdreSolver:
 
     def _scipy(self, A: Sequence[Sequence[float]], B: Sequence[float]) -> SdreSolution:
         try:
-            P = solve_continuous_are(np.asarray(A, dtype=float), np.asarray(B, dtype=float).reshape(-1, 1),
-                                     self._scipy_Q, self._scipy_R)
-        except (LinAlgError, ValueError):
+            P = _scipy.linalg.solve_continuous_are(np.asarray(A, dtype=float),
+                                                   np.asarray(B, dtype=float).reshape(-1, 1),
+                                                   self._scipy_Q, self._scipy_R)
+        except (_scipy.linalg.LinAlgError, ValueError):
             return _FAILED
         if not np.isfinite(P).all():
             return _FAILED
@@ -179,7 +197,7 @@ class SdreSolver:
                  scipy: bool) -> SdreSolution:
         """The health check (P > 0, P B != 0) and the gain and surface of a solution P."""
         P = self._full(p)
-        eigenvalues, _, info = dsyev(P, compute_v=0)   # LAPACK directly: numpy's eigvalsh costs 3x as much here
+        eigenvalues, _, info = _scipy.linalg.lapack.dsyev(P, compute_v=0)   # LAPACK directly: numpy's eigvalsh costs 3x as much here
         min_eig = float(eigenvalues[0]) if info == 0 else math.nan
         if not min_eig > _PD_TOLERANCE * float(eigenvalues[-1]):
             return SdreSolution(False, (), (), math.nan, min_eig, scipy=scipy)

@@ -65,7 +65,8 @@ def build(out_dir: Path, identifiers: list[str] | None = None) -> list[Path]:
         raise ValueError(f"unknown FMU {', '.join(unknown)}; known: {', '.join(sorted(classes))}")
     digest = source_digest(PACKAGE_DIR)
     return _build_fmus(out_dir, digest, [
-        (identifier, classes[identifier].__module__.removeprefix(f"{_PACKAGE}."), None)  # e.g. slaves.plant
+        (identifier, classes[identifier].__module__.removeprefix(f"{_PACKAGE}."), None,  # e.g. slaves.plant
+         classes[identifier].built_files())
         for identifier in identifiers])
 
 
@@ -81,11 +82,13 @@ def build_class(source: Path, cls: type, out_dir: Path) -> Path:
     text = source.read_text(encoding="utf-8")
     digest = hashlib.sha256(f"{source_digest(PACKAGE_DIR)}:{cls.__name__}:{text}".encode()).hexdigest()[:10]
     module = f"user_{source.stem}"
-    return _build_fmus(out_dir, digest, [(cls.__name__, module, (source, text))])[0]
+    return _build_fmus(out_dir, digest, [(cls.__name__, module, (source, text), cls.built_files())])[0]
 
 
-def _build_fmus(out_dir: Path, digest: str, models: list[tuple[str, str, tuple[Path, str] | None]]) -> list[Path]:
-    """Each (identifier, module in the bundle, user file and its text or None) as out_dir/<identifier>.fmu."""
+def _build_fmus(out_dir: Path, digest: str,
+                models: list[tuple[str, str, tuple[Path, str] | None, dict[str, str]]]) -> list[Path]:
+    """Each (identifier, module in the bundle, user file and its text or None, the class's built_files)
+    as out_dir/<identifier>.fmu."""
     from pythonfmu import FmuBuilder
 
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -93,13 +96,15 @@ def _build_fmus(out_dir: Path, digest: str, models: list[tuple[str, str, tuple[P
     with tempfile.TemporaryDirectory(prefix="auvcosim_build_") as tmp:
         stage = Path(tmp)
         try:
-            for identifier, module_path, user in models:
+            for identifier, module_path, user, files in models:
                 bundle_name = f"auvcosim_{identifier.lower()}_{digest}"
                 bundle = stage / bundle_name
                 shutil.copytree(PACKAGE_DIR, bundle, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
                 provenance.record(bundle, PACKAGE_DIR, source_digest(PACKAGE_DIR))
                 if user is not None:
                     (bundle / f"{module_path}.py").write_text(bundled_source(*user, bundle_name), encoding="utf-8")
+                for relative, text in files.items():
+                    (bundle / relative).write_text(text, encoding="utf-8")
                 script = stage / f"{identifier.lower()}_{digest}.py"
                 script.write_text(_SHIM.format(identifier=identifier, bundle=bundle_name, module=module_path))
                 built.append(FmuBuilder.build_FMU(script, dest=out_dir / f"{identifier}.fmu", project_files=[bundle]))

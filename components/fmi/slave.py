@@ -107,6 +107,12 @@ class CoreSlave(Fmi2Slave):
 
     # -- hooks for subclasses -------------------------------------------------
 
+    @classmethod
+    def built_files(cls) -> dict[str, str]:
+        """Files the build computes once and writes into the FMU's copy of the package, by path
+        relative to it (the controller's placed gains, components/controller/design.py); none here."""
+        return {}
+
     def create_core(self) -> Any:
         """Build the model core from the parameter attributes; raise ValueError on bad values."""
         raise NotImplementedError
@@ -149,6 +155,7 @@ class CoreSlave(Fmi2Slave):
             if self.core is None:
                 self.core = self.create_core()
                 self._outputs_stale = True
+                finalize_pythonfmu_first(self.resources)  # after what a core imports late (e.g. scipy)
             if self._outputs_stale:
                 self.update_outputs()
                 self._outputs_stale = False

@@ -12,7 +12,8 @@ from operator import attrgetter
 
 from pythonfmu import DefaultExperiment
 
-from ..controller.controller import AuvController as ControllerCore
+from ..controller.controller import AuvController as ControllerCore, default_designs
+from ..controller.design import PLACED_GAINS, placed_gains_json
 from ..controller.parameters import ControllerInputs, ControllerParameters
 
 from ..fmi.ports import input_port, output_port, parameter
@@ -82,6 +83,10 @@ class AuvController(CoreSlave):
           for name in _VECTORS for i, (element, value) in enumerate(zip(_elements(name), getattr(_D, name)))),
         *(parameter(name, getattr(_D, name), unit, text) for name, (unit, text) in _SCALARS.items()),
     )
+
+    @classmethod
+    def built_files(cls) -> dict[str, str]:
+        return {f"controller/{PLACED_GAINS.name}": placed_gains_json(default_designs())}
 
     def create_core(self) -> ControllerCore:
         vectors = {name: tuple(getattr(self, element) for element in _elements(name)) for name in _VECTORS}

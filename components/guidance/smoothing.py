@@ -24,10 +24,46 @@ import numpy as np
 from .polyline import arc_lengths
 
 
-def _project(points: np.ndarray, s: np.ndarray, p: np.ndarray, first: int) -> tuple[int, float]:
-    """Segment index and arc length of p's projection, searching forward from segment ``first``."""
+# The projection searches this many segments ahead of the last one.
+_WINDOW = 40
+
+
+class _Projector:
+    """Projections onto a polyline, forward from a given segment: which segment is nearest and where.
+
+    The nearest of ``_WINDOW`` segments is screened for all of them at once (numpy over the window,
+    sums in a fixed order); only the segments within a bound of the smallest screened distance are
+    measured by ``_nearest``, which decides as the one-by-one search did, so the result is the same
+    to the bit: the bound (1e-9 of the coordinates' scale) is far above the rounding differences of
+    the two ways (about 1e-13 here) and far below the distance between any two segments that are
+    not tied at a shared vertex.
+    """
+
+    def __init__(self, points: np.ndarray, s: np.ndarray) -> None:
+        self.points, self.s = points, s
+        self._a = points[:-1]
+        self._ab = np.diff(points, axis=0)
+        length2 = (self._ab * self._ab).sum(axis=1)
+        self._inverse = np.divide(1.0, length2, out=np.zeros_like(length2), where=length2 > 0.0)
+        self._delta = 1e-9 * (1.0 + float(np.abs(points).max()))
+
+    def project(self, p: np.ndarray, first: int) -> tuple[int, float]:
+        """Segment index and arc length of p's projection, searching forward from segment ``first``."""
+        last = min(first + _WINDOW, len(self.points) - 1)
+        a, ab = self._a[first:last], self._ab[first:last]
+        w = np.clip(((p - a) * ab).sum(axis=1) * self._inverse[first:last], 0.0, 1.0)
+        r = p - (a + w[:, None] * ab)
+        d2 = (r * r).sum(axis=1)
+        smallest = float(d2.min())
+        bound = 2.0 * self._delta * (2.0 * math.sqrt(smallest) + self._delta)
+        return _nearest(self.points, self.s, p, first, (np.flatnonzero(d2 <= smallest + bound) + first).tolist())
+
+
+def _nearest(points: np.ndarray, s: np.ndarray, p: np.ndarray, first: int, segments: list[int]) -> tuple[int, float]:
+    """The first of ``segments`` (ascending) nearest to p, and the arc length of p's projection on it;
+    ``first`` and its start if none is (p not finite)."""
     best, best_d2, best_s = first, math.inf, s[first]
-    for k in range(first, min(first + 40, len(points) - 1)):
+    for k in segments:
         a, b = points[k], points[k + 1]
         ab = b - a
         length2 = float(ab @ ab)
@@ -72,8 +108,9 @@ def fly_path(planned: np.ndarray, approach_start_length: float, turn_radius: flo
     flown = [p.copy()]
     k = 0
     max_turn = step / turn_radius
+    projector = _Projector(planned, s)
     for _ in range(int(3 * s[-1] / step) + 10):
-        k, along = _project(planned, s, p, k)
+        k, along = projector.project(p, k)
         if along >= approach_start_length:
             offset = (p - end) - float((p - end) @ axis) * axis
             if float(np.linalg.norm(offset)) < join_tolerance and float(d @ axis) > math.cos(0.01):

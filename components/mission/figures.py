@@ -18,7 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from ..guidance.docking import plan_docking_path  # noqa: E402
+from ..guidance.docking import DockingPlan, plan_docking_path  # noqa: E402
 from ..guidance.figures import _chart, _plot_nodes, _plot_obstacles, _save  # noqa: E402
 from ..guidance.geometry import DockingGeometry  # noqa: E402
 from ..guidance.obstacles import parse_obstacles  # noqa: E402
@@ -47,12 +47,22 @@ def path_deviation(points: np.ndarray, path: np.ndarray) -> np.ndarray:
     return offsets[np.arange(len(points)), best]
 
 
-def arrival_of(data: pd.DataFrame, geometry: DockingGeometry, plant: str = "plant",
+def docking_target(params: GuidanceParams, start: tuple[float, float, float]) -> DockingGeometry | DockingPlan:
+    """Where the guidance docks (``.dock``, ``.axis``): N3 on the approach axis, or under the thesis
+    profile the end of the path it plans from ``start`` (docs/guidance.md, "Profiles")."""
+    geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
+    if params.profile == "tuned" or parse_waypoints(params.waypoints_json):
+        return geometry
+    return plan_docking_path(start, params, parse_obstacles(params.obstacles_json))
+
+
+def arrival_of(data: pd.DataFrame, target: DockingGeometry | DockingPlan, plant: str = "plant",
                before: float = 0.0) -> Arrival | None:
-    """The errors at the docking plane of a run's results, or at the plane ``before`` m short of it."""
+    """The errors of a run's results at the docking plane, through ``target.dock`` normal to
+    ``target.axis``, or at the plane ``before`` m short of it."""
     return docking_plane_crossing(*(data[f"{plant}.{v}"].to_numpy() if v != "time" else data["time"].to_numpy()
                                     for v in ("time", "x", "y", "z", "psi", "theta", "u")),
-                                  tuple(geometry.dock), tuple(geometry.axis), before)
+                                  tuple(target.dock), tuple(target.axis), before)
 
 
 def draw_docking(data: pd.DataFrame, params: GuidanceParams, out_dir: Path, plant: str = "plant",
@@ -62,7 +72,7 @@ def draw_docking(data: pd.DataFrame, params: GuidanceParams, out_dir: Path, plan
     geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
     track = data[[f"{plant}.x", f"{plant}.y", f"{plant}.z"]].to_numpy()
     path = planned_path(params, tuple(track[0]))
-    arrival = arrival_of(data, geometry, plant)
+    arrival = arrival_of(data, docking_target(params, tuple(track[0])), plant)
     summary = title or _arrival_text(arrival)
     phase = data.get(f"{guidance}.phase")
     # after arrival the guidance holds the dock's attitude with u_d = 0: not a tracking error

@@ -115,7 +115,7 @@ def test_a_failed_mission_exits_1_with_one_line_and_a_valid_csv(built_fmus, tmp_
 
 
 def _matrix_starts() -> list[tuple[str, dict[str, float]]]:
-    """The nine starts of examples/campaigns/docking_matrix.toml (thesis Table 5.3's test matrix)."""
+    """The nine starts of examples/campaigns/docking_matrix.toml (our test matrix for thesis Table 5.3)."""
     import tomllib
 
     campaign = tomllib.loads((ROOT / "examples" / "campaigns" / "docking_matrix.toml").read_text())

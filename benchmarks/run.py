@@ -54,8 +54,8 @@ FMUS = ROOT / "fmus"
 REPEATS = 3  # best of: the least disturbed by the rest of the machine
 
 
-def best(measure) -> float:
-    return min(measure() for _ in range(REPEATS))
+def best(measure, repeats: int = REPEATS) -> float:
+    return min(measure() for _ in range(repeats))
 
 
 def mission(out: Path) -> tuple[pd.DataFrame, float, float]:
@@ -121,7 +121,8 @@ def guidance_core(data: pd.DataFrame, params) -> float:
     return best(measure)
 
 
-def fmu_stepped(identifier: str, data: pd.DataFrame, inputs: dict[str, str], starts: dict[str, float]) -> float:
+def fmu_stepped(identifier: str, inputs: dict[str, str], starts: dict[str, float], data: pd.DataFrame,
+                clock=time.perf_counter, repeats: int = REPEATS) -> float:
     """One FMU alone through fmpy, its inputs replayed from the mission. Per step: set the inputs, get
     the outputs, doStep: the order in which a master reads feedthrough outputs at a time point."""
     path = FMUS / f"{identifier}.fmu"
@@ -140,16 +141,29 @@ def fmu_stepped(identifier: str, data: pd.DataFrame, inputs: dict[str, str], sta
         buffer[:] = list(values[0])
         inst.push_inputs()
         inst.exit_initialization()
-        start = time.perf_counter()
+        start = clock()
         for k in range(STEPS):
             buffer[:] = list(values[k])
             inst.push_inputs()
             inst.pull_outputs()
             inst.do_step(k * STEP, STEP)
-        elapsed = time.perf_counter() - start
+        elapsed = clock() - start
         inst.close()
         return elapsed
-    return best(measure)
+    return best(measure, repeats)
+
+
+def stepped_alone(wiring) -> dict[str, tuple[str, dict[str, str], dict[str, float]]]:
+    """Each FMU of the mission for `fmu_stepped`: (identifier, its inputs' mission columns, its start values)."""
+    plant_params = {k: float(v) for k, v in wiring.components["plant"].parameters.items()}
+    plant_inputs = {n: f"controller.{n}" for n in ("delta_r", "delta_s", "n")}
+    controller_in = {n: f"plant.{n}" for n in ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "z")}
+    controller_in.update({n: f"guidance.{n}" for n in ("psi_d", "theta_d", "z_d", "u_d")})
+    guidance_in = {n: f"plant.{n}" for n in ("x", "y", "z", "psi", "theta", "u")}
+    return {"plant": ("AuvPlant", plant_inputs, plant_params),
+            "controller (SMC)": ("AuvController", controller_in, {"depth_mode": "pitch"}),
+            "guidance": ("AuvGuidance", guidance_in,
+                         {"obstacles_json": wiring.components["guidance"].parameters["obstacles_json"]})}
 
 
 def libcosim(out: Path) -> float | None:
@@ -193,18 +207,8 @@ def main() -> int:
         data, loop, whole = mission(work)
         wiring = load_wiring(WIRING)
         params = guidance_parameters(wiring.components["guidance"].parameters)
-        plant_params = {k: float(v) for k, v in wiring.components["plant"].parameters.items()}
         core = {"plant": plant_core(data), "controller (SMC)": controller_core(data), "guidance": guidance_core(data, params)}
-        plant_inputs = {n: f"controller.{n}" for n in ("delta_r", "delta_s", "n")}
-        controller_in = {n: f"plant.{n}" for n in ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "z")}
-        controller_in.update({n: f"guidance.{n}" for n in ("psi_d", "theta_d", "z_d", "u_d")})
-        guidance_in = {n: f"plant.{n}" for n in ("x", "y", "z", "psi", "theta", "u")}
-        fmu = {
-            "plant": fmu_stepped("AuvPlant", data, plant_inputs, plant_params),
-            "controller (SMC)": fmu_stepped("AuvController", data, controller_in, {"depth_mode": "pitch"}),
-            "guidance": fmu_stepped("AuvGuidance", data, guidance_in,
-                                    {"obstacles_json": wiring.components["guidance"].parameters["obstacles_json"]}),
-        }
+        fmu = {name: fmu_stepped(*how, data) for name, how in stepped_alone(wiring).items()}
         peer = libcosim(work)
         laws = {law: controller_core(data, law) for law in ("smc", "hosmc", "sdre", "sdre_hosmc")}
         states = state_section(work)

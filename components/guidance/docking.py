@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -126,20 +127,14 @@ def _thesis_path(homing: np.ndarray, geometry: DockingGeometry,
                  params: GuidanceParams) -> tuple[np.ndarray, np.ndarray]:
     """Algorithm 1 from the end of homing until it is within epsilon of the stage-2 minimum
     (eq. 4.13), with no run-in and no smoothing; returns the waypoints and the raw prep track."""
-    vf = SwitchingVectorField(geometry.nodes, params.weights_stage1, params.weights_stage2,
-                              params.switch_start, params.switch_length)
-    prep = generate_path(vf, homing[-1], params.planning_step, params.field_epsilon,
-                         max_steps=params.max_planning_steps, switch_in_valley=True)
-    if not prep.ok:
-        raise _Refused(prep.status, f"docking preparation: {prep.message}", homing, prep.points)
+    prep = _vector_field_leg(homing, geometry, params, switch_in_valley=True)
     homing_waypoints = resample(homing, params.waypoint_spacing)
-    waypoints = np.vstack([homing_waypoints, resample(prep.points, params.waypoint_spacing)[1:]])
+    waypoints = np.vstack([homing_waypoints, resample(prep, params.waypoint_spacing)[1:]])
     if len(waypoints) < 2:
         raise _Refused(PlanStatus.MISALIGNED, f"the start {format_point(homing[0])} is the end of the "
-                                              "vector-field path: nothing to follow", homing, prep.points)
-    _check_alignment(waypoints, len(homing_waypoints) - 1, len(waypoints) - 2, None, geometry, params,
-                     homing, prep.points)
-    return waypoints, prep.points
+                                              "vector-field path: nothing to follow", homing, prep)
+    _check_alignment(waypoints, len(homing_waypoints) - 1, len(waypoints) - 2, None, geometry, params, homing, prep)
+    return waypoints, prep
 
 
 def _refuse_blocked_points(q0: np.ndarray, geometry: DockingGeometry, obstacles: Sequence[Obstacle]) -> None:
@@ -194,10 +189,17 @@ def _docking_leg(homing: np.ndarray, approach_start: np.ndarray, geometry: Docki
         was_behind, behind = behind, float((q - dock) @ axis) < plane
         return was_behind and not behind
 
+    return _vector_field_leg(homing, geometry, params, stop_when=crossed_into_final_approach)
+
+
+def _vector_field_leg(homing: np.ndarray, geometry: DockingGeometry, params: GuidanceParams,
+                      **options: Any) -> np.ndarray:
+    """The virtual vehicle's track through the switching vector field from the end of homing;
+    ``options`` go to ``generate_path``."""
     vf = SwitchingVectorField(geometry.nodes, params.weights_stage1, params.weights_stage2,
                               params.switch_start, params.switch_length)
     prep = generate_path(vf, homing[-1], params.planning_step, params.field_epsilon,
-                         max_steps=params.max_planning_steps, stop_when=crossed_into_final_approach)
+                         max_steps=params.max_planning_steps, **options)
     if not prep.ok:
         raise _Refused(prep.status, f"docking preparation: {prep.message}", homing, prep.points)
     return prep.points

@@ -58,6 +58,17 @@ def test_the_thesis_profile_docks_at_the_end_of_its_path(built_fmus, tmp_path):
     assert abs(arrival.lateral) < LATERAL and abs(arrival.vertical) < VERTICAL and abs(arrival.dpsi) < ANGLE
 
 
+def test_the_thesis_profile_ends_an_off_axis_start_at_its_path_end(built_fmus, tmp_path):
+    """Test 1 of the matrix: the run still stops at the end plane, whatever the miss there
+    (docs/guidance.md measures 11 m and 52 deg: the thesis path does not dock from off the axis)."""
+    start = ["plant.x0=-460.45", "plant.y0=-167.59", "plant.z0=10", "plant.psi0=0", "guidance.obstacles_json=[]"]
+    result, data, _ = dock(built_fmus, tmp_path, [*start, "guidance.profile=thesis"])
+    assert result.status == "stopped" and data["guidance.phase"].iloc[-1] == 2
+    target = docking_target(guidance_parameters({"profile": "thesis"}), (-460.45, -167.59, 10.0))
+    arrival = arrival_of(data, target)
+    assert arrival is not None and result.end_time - arrival.time <= 0.05
+
+
 def test_another_control_law_still_docks(built_fmus, tmp_path):
     start = ["plant.x0=-460.45", "plant.y0=-167.59", "plant.z0=10", "plant.psi0=0", "guidance.obstacles_json=[]"]
     result, _, arrival = dock(built_fmus, tmp_path, [*start, "controller.heading_law=hosmc",

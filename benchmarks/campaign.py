@@ -1,7 +1,6 @@
 """A campaign's per-case fixed cost and its 2-worker speedup: `python benchmarks/campaign.py [--out FILE] [--speedup]`.
 
-On the docking matrix (examples/campaigns/docking_matrix.toml, 36 runs since its guidance-profile axis,
-18 when results.md was measured; --campaign for another):
+On the 18-run docking matrix (examples/campaigns/docking_matrix.toml; --campaign for another):
 
 - **Per-case fixed overhead**, in CPU time of this process (time.process_time, so
   that other processes' load does not count): a case's run_case minus its
@@ -136,34 +135,68 @@ def load() -> str:
     return f"{os.getloadavg()[0]:.2f}"
 
 
-def campaign_section(work: Path, speedup: bool) -> str:
+@dataclasses.dataclass
+class CampaignNumbers:
+    """Per-case overheads (s CPU, in campaign order) by mode, and the wall times (s) if measured."""
+    overheads: dict[str, list[float]]
+    loads: dict[str, str]
+    walls: dict[str, float] | None = None
+    wall_loads: str = ""
+    skipped: str = ""
+
+    @property
+    def overhead(self) -> float:
+        """The target's measure: reused instances, median of the later cases."""
+        return statistics.median(self.overheads["reused (fmi2Reset)"][1:])
+
+    @property
+    def speedup(self) -> float:
+        return self.walls["one"] / self.walls["two"]
+
+    @property
+    def cap(self) -> float:
+        return 2 * self.walls["alone"] / self.walls["pair"]
+
+
+def measure_campaign(work: Path, speedup: bool) -> CampaignNumbers:
+    overheads, loads = {}, {}
+    for reuse in (False, True):
+        mode = "reused (fmi2Reset)" if reuse else "fresh each case"
+        before = load()
+        overheads[mode] = overheads_apart(work, reuse)
+        loads[mode] = f"{before} -> {load()}"
+    numbers = CampaignNumbers(overheads, loads)
+    if not speedup and os.getloadavg()[0] >= QUIET:
+        numbers.skipped = (f"Wall times not measured: load average {load()} (>= {QUIET}); rerun with --speedup on a "
+                           "quiet machine.\n")
+        return numbers
+    before = load()
+    numbers.walls = {"alone": plain_processes(work, "alone", 1), "pair": plain_processes(work, "pair", 2),
+                     "one": sweep_time(work, 1), "two": sweep_time(work, 2)}
+    numbers.wall_loads = f"{before} before, {load()} after"
+    return numbers
+
+
+def campaign_section(numbers: CampaignNumbers) -> str:
     shown = CAMPAIGN.relative_to(ROOT) if CAMPAIGN.is_relative_to(ROOT) else CAMPAIGN
     lines = [f"{HEADING}\n", f"`python benchmarks/campaign.py`, on {shown} (this machine: "
              f"{os.cpu_count()} cores). Per-case fixed overhead: CPU time of run_case minus the master's "
              "initialization and stepping loop, in one process, the first case apart.\n",
              "| instances | first case (s CPU) | later cases, median (s CPU) | later cases, max | load average |",
              "|---|---|---|---|---|"]
-    for reuse in (False, True):
-        before = load()
-        spent = overheads_apart(work, reuse)
-        lines.append(f"| {'reused (fmi2Reset)' if reuse else 'fresh each case'} | {spent[0]:.3f} | "
-                     f"{statistics.median(spent[1:]):.3f} | {max(spent[1:]):.3f} | {before} -> {load()} |")
+    for mode, spent in numbers.overheads.items():
+        lines.append(f"| {mode} | {spent[0]:.3f} | {statistics.median(spent[1:]):.3f} | {max(spent[1:]):.3f} | "
+                     f"{numbers.loads[mode]} |")
     lines.append("")
-    if not speedup and os.getloadavg()[0] >= QUIET:
-        lines.append(f"Wall times not measured: load average {load()} (>= {QUIET}); rerun with --speedup on a "
-                     "quiet machine.\n")
-        return "\n".join(lines)
-    before = load()
-    alone = plain_processes(work, "alone", 1)
-    pair = plain_processes(work, "pair", 2)
-    one, two = sweep_time(work, 1), sweep_time(work, 2)
-    cap = 2 * alone / pair
+    if numbers.walls is None:
+        return "\n".join(lines + [numbers.skipped])
+    walls = numbers.walls
     lines += ["| | wall time (s) |", "|---|---|",
-              f"| {SIDE} cases, one plain process alone | {alone:.2f} |",
-              f"| the same, two processes side by side | {pair:.2f} |",
-              f"| sweep, --workers 1 | {one:.2f} |", f"| sweep, --workers 2 | {two:.2f} |", "",
-              f"Speedup {one / two:.2f}x against a cap of {cap:.2f}x ({one / two / cap:.1%} of it); load average "
-              f"{before} before, {load()} after.\n"]
+              f"| {SIDE} cases, one plain process alone | {walls['alone']:.2f} |",
+              f"| the same, two processes side by side | {walls['pair']:.2f} |",
+              f"| sweep, --workers 1 | {walls['one']:.2f} |", f"| sweep, --workers 2 | {walls['two']:.2f} |", "",
+              f"Speedup {numbers.speedup:.2f}x against a cap of {numbers.cap:.2f}x "
+              f"({numbers.speedup / numbers.cap:.1%} of it); load average {numbers.wall_loads}.\n"]
     return "\n".join(lines)
 
 
@@ -186,7 +219,7 @@ def main() -> None:
     import tempfile
 
     with tempfile.TemporaryDirectory(prefix="auvcosim_bench_") as tmp:
-        section = campaign_section(Path(tmp), args.speedup)
+        section = campaign_section(measure_campaign(Path(tmp), args.speedup))
     report = args.out.read_text(encoding="utf-8") if args.out.is_file() else ""
     args.out.write_text(replace_section(report, section, HEADING), encoding="utf-8")
     print(section)

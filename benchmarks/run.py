@@ -1,75 +1,137 @@
-"""Benchmark of the co-simulation loop: `python benchmarks/run.py [--out benchmarks/results.md]`.
+"""Every benchmark of the performance issue in one run: `python benchmarks/run.py [--out FILE] [--readme] [--no-peers]`.
 
 One run on one machine measures, for the docking mission (300 s simulated at
-a 0.05 s step, SMC laws, the default start of examples/docking.toml):
+a 0.05 s step, SMC laws, the default start of examples/docking.toml, every
+output logged):
 
   (a) each component core stepped directly in Python, replaying the inputs
       the mission gave it;
-  (b) each FMU stepped through fmpy (FMU2Slave, prepared value references,
-      the orchestrator's Instance), replaying the same inputs;
-  (c) the full mission through the orchestrator (stepping loop only, and
-      with set-up, initialization and path planning);
-  (d) the same system, with the same FMUs, through libcosim (libcosimpy),
-      from the orchestrator's SSP export;
-  (e) the per-step cost of each control law's core;
-  (f) the cost of an FMU state save and restore (benchmarks/state.py);
+  (b) each FMU stepped alone through fmpy (FMU2Slave, prepared value
+      references, the orchestrator's Instance), replaying the same inputs;
+  (c) the mission through the orchestrator: its stepping loop, the whole run
+      in this process, and the whole `auv-cosim run examples/docking.toml`
+      process to the docking (start-up, planning, CSV), without and with its
+      figures;
+  (d) the same FMUs in the peers: libcosim (libcosimpy, from the
+      orchestrator's SSP export) and CoFmuPy (PyPI `cofmupy`, in a venv of its
+      own, benchmarks/peers/);
+  (e) each control law's core step, and the SDRE laws' Riccati solve alone
+      and controller step in pitch and depth modes (benchmarks/sdre.py);
+  (f) an FMU state save and restore (benchmarks/state.py);
+  (g) crash isolation and the CSV flush policy (benchmarks/isolation.py);
   (h) a campaign's per-case fixed overhead and its 1- and 2-worker times
-      (benchmarks/campaign.py; the wall times only on a quiet machine).
+      against the measured cap (benchmarks/campaign.py).
 
-It reports steps/s, microseconds per step and real-time factor, the ratios
-(b)/(a), (c)/sum(a) and (c)/(d), and the targets of the performance issue.
+Every ratio and every target of the performance issue (issue 16) is computed
+from this run's numbers, with the load average and the CPU count noted. A
+section that fails says so with its error line; the others are still written.
+--readme also rewrites the README's performance table from this run.
 Timing belongs here, not in the tests: numbers vary with the machine's load.
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
+import json
 import os
+import subprocess
 import sys
 import tempfile
 import time
+import traceback
 from pathlib import Path
+from typing import Callable
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # the SDRE laws' small Riccati solves; see docs/fmi-notes.md
 
 import pandas as pd  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
+from common import (FMUS, REPEATS, ROOT, STEP, STEPS, STOP, WIRING, LoopClock, best,  # noqa: E402,F401
+                    controller_inputs, load_average, met, rows, table)
 
 from auv_cosim.components.controller.controller import AuvController  # noqa: E402
-from auv_cosim.components.controller.parameters import ControllerInputs, ControllerParameters  # noqa: E402
+from auv_cosim.components.controller.parameters import ControllerParameters  # noqa: E402
 from auv_cosim.components.controller.table import cost_table  # noqa: E402
 from auv_cosim.components.guidance import Guidance  # noqa: E402
 from auv_cosim.components.plant import AuvPlant, PlantParameters  # noqa: E402
 from auv_cosim.components.slaves.guidance import guidance_parameters  # noqa: E402
 from auv_cosim.orchestrator import load_wiring, run, with_overrides  # noqa: E402
 from auv_cosim.orchestrator.fmu_import import Instance, extract_fmu, read_fmu  # noqa: E402
-from state import state_section  # noqa: E402  (benchmarks/state.py, beside this script)
-from campaign import campaign_section  # noqa: E402  (benchmarks/campaign.py)
+from campaign import campaign_section, measure_campaign  # noqa: E402  (benchmarks/campaign.py, and so on)
+from isolation import section as isolation_section  # noqa: E402
+from sdre import HEADING as SDRE_HEADING, sdre_section  # noqa: E402
+from state import state_section  # noqa: E402
+from whole_run import one_run  # noqa: E402
 
-STOP, STEP = 300.0, 0.05
-STEPS = round(STOP / STEP)
-WIRING = ROOT / "examples" / "docking.toml"
-FMUS = ROOT / "fmus"
-REPEATS = 3  # best of: the least disturbed by the rest of the machine
-
-
-def best(measure, repeats: int = REPEATS) -> float:
-    return min(measure() for _ in range(repeats))
+BENCH = ROOT / "benchmarks"
+COFMUPY_VENV = BENCH / ".venv-cofmupy"
+PROCESS_REPEATS = 3  # whole `auv-cosim run` processes, each way
+README_BEGIN, README_END = "<!-- benchmarks/run.py --readme: begin -->", "<!-- benchmarks/run.py --readme: end -->"
 
 
-def mission(out: Path) -> tuple[pd.DataFrame, float, float]:
-    """The mission through the orchestrator: its results, loop time and whole-run time (best of REPEATS)."""
+LOG: list[list[str]] = []  # (elapsed, section, load average) of each section's start, for the report
+
+
+def progress(message: str, _start=time.perf_counter()) -> None:
+    elapsed = time.perf_counter() - _start
+    LOG.append([f"{elapsed // 60:02.0f}:{elapsed % 60:02.0f}", message, load_average()])
+    print(f"[{LOG[-1][0]}] {message} (load {LOG[-1][2]})", file=sys.stderr, flush=True)
+
+
+def error_line(error: BaseException) -> str:
+    text = str(error).strip().splitlines()
+    return f"{type(error).__name__}: {text[-1] if text else ''}"
+
+
+def attempt(what: str, measure: Callable[[], object], failures: dict[str, str]) -> object | None:
+    """measure(), or None with its error line in failures: one section's bug must not cost the others."""
+    progress(what)
+    try:
+        return measure()
+    except Exception as error:  # noqa: BLE001 - reported in the results file, with the traceback on stderr
+        traceback.print_exc()
+        failures[what] = error_line(error)
+        return None
+
+
+# --- (c) the mission through the orchestrator ---
+
+def mission(out: Path) -> dict:
+    """The mission through the orchestrator, best of REPEATS: its results, the stepping loop's wall and CPU
+    seconds, and the whole run's (set-up, initialization, planning, loop, CSV) in this process."""
     wiring = with_overrides(load_wiring(WIRING), stop=STOP)
-    runs = [run(wiring, out / f"mission{i}", say=lambda _: None) for i in range(REPEATS)]
-    for result in runs:
+    loop, loop_cpu, whole, whole_cpu, csv = [], [], [], [], None
+    for i in range(REPEATS):
+        clock = LoopClock()
+        cpu = time.process_time()
+        result = run(wiring, out / f"mission{i}", say=lambda _: None, observers=[clock])
+        whole_cpu.append(time.process_time() - cpu)
         assert result.status == "completed", result.message
-    return pd.read_csv(runs[0].csv), min(r.step_time for r in runs), min(r.wall_time for r in runs)
+        loop.append(result.step_time)
+        loop_cpu.append(clock.seconds)
+        whole.append(result.wall_time)
+        csv = result.csv
+    return {"data": pd.read_csv(csv), "loop": min(loop), "loop_cpu": min(loop_cpu), "whole": min(whole),
+            "whole_cpu": min(whole_cpu)}
 
 
-def rows(data: pd.DataFrame, names: tuple[str, ...], prefix: str) -> list[tuple[float, ...]]:
-    return list(data[[f"{prefix}.{n}" for n in names]].itertuples(index=False, name=None))
+def auv_cosim_processes(out: Path) -> dict[str, dict]:
+    """The whole `auv-cosim run examples/docking.toml` process to the docking, without and with its figures,
+    back to back, best of PROCESS_REPEATS (benchmarks/whole_run.py): wall and CPU seconds (the process and
+    its children), simulated seconds, figures written."""
+    kinds = {"process": ["--no-plots"], "process_plots": []}
+    runs: dict[str, list[tuple[float, float, float]]] = {kind: [] for kind in kinds}
+    for i in range(PROCESS_REPEATS):
+        for kind, flags in kinds.items():
+            runs[kind].append(one_run(out / f"{kind}{i}", no_plots=bool(flags)))
+    return {kind: {"wall": min(r[0] for r in runs[kind]), "cpu": min(r[1] for r in runs[kind]),
+                   "end": runs[kind][0][2], "figures": len(list((out / f"{kind}0").rglob("*.png"))),
+                   "command": " ".join(["auv-cosim run examples/docking.toml", *flags])}
+            for kind, flags in kinds.items()}
 
+
+# --- (a) the cores and (b) the FMUs alone ---
 
 def plant_core(data: pd.DataFrame) -> float:
     commands = rows(data, ("delta_r", "delta_s", "n"), "controller")
@@ -85,12 +147,6 @@ def plant_core(data: pd.DataFrame) -> float:
             plant.outputs()
         return time.perf_counter() - start
     return best(measure)
-
-
-def controller_inputs(data: pd.DataFrame) -> list[ControllerInputs]:
-    plant = rows(data, ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "z"), "plant")
-    commands = rows(data, ("psi_d", "theta_d", "z_d", "u_d"), "guidance")
-    return [ControllerInputs(*p, *c) for p, c in zip(plant, commands)]
 
 
 def controller_core(data: pd.DataFrame, law: str = "smc") -> float:
@@ -166,84 +222,332 @@ def stepped_alone(wiring) -> dict[str, tuple[str, dict[str, str], dict[str, floa
                          {"obstacles_json": wiring.components["guidance"].parameters["obstacles_json"]})}
 
 
-def libcosim(out: Path) -> float | None:
-    """The mission exported as SSP and run by libcosim; wall time of simulate_until alone."""
+# --- (d) the peers ---
+
+def libcosim(out: Path) -> dict:
+    """The mission exported as SSP and run by libcosim: wall and CPU seconds of simulate_until alone."""
     try:
         from libcosimpy.CosimExecution import CosimExecution
         from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    except ImportError:
-        return None
+    except ImportError as error:
+        raise RuntimeError(f"libcosimpy is not installed in this venv ({error}); pip install -e '.[test]'") from None
     from auv_cosim.orchestrator.ssp import export_ssp
 
     ssp = export_ssp(with_overrides(load_wiring(WIRING), stop=STOP), out / "docking.ssp")
     log_output_level(CosimLogLevel.ERROR)
-
-    def measure() -> float:
+    walls, cpus = [], []
+    for _ in range(REPEATS):
         execution = CosimExecution.from_ssp_file(str(ssp))
-        start = time.perf_counter()
+        wall, cpu = time.perf_counter(), time.process_time()
         assert execution.simulate_until(round(STOP * 1e9))
-        return time.perf_counter() - start
-    return best(measure)
+        walls.append(time.perf_counter() - wall)
+        cpus.append(time.process_time() - cpu)
+    from importlib.metadata import version
+    return {"loop": min(walls), "loop_cpu": min(cpus), "version": version("libcosimpy")}
 
 
-def line(name: str, seconds: float) -> list[str]:
-    per_step = seconds / STEPS * 1e6
-    return [name, f"{STEPS / seconds:,.0f}", f"{per_step:,.1f}", f"{STOP / seconds:,.0f}x"]
+def cofmupy_config(wiring, path: Path) -> Path:
+    """The docking system as a CoFmuPy JSON configuration: our FMUs, connections and parameters."""
+    def end(name: str) -> dict:
+        component, variable = name.split(".", 1)
+        return {"id": component, "variable": variable, "type": "fmu"}
+    config = {"fmus": [{"id": name, "path": str(c.fmu), "initialization": dict(c.parameters)}
+                       for name, c in wiring.components.items()],
+              "connections": [{"source": end(c.source), "target": [end(c.target)]} for c in wiring.connections],
+              "cosim_method": "jacobi"}
+    path.write_text(json.dumps(config, indent=1), encoding="utf-8")
+    return path
 
 
-def table(header: list[str], body: list[list[str]]) -> str:
-    out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    return "\n".join(out + ["| " + " | ".join(row) + " |" for row in body]) + "\n"
+def cofmupy(out: Path, data: pd.DataFrame) -> dict:
+    """The docking system in CoFmuPy (its own venv, made by benchmarks/peers/setup_cofmupy.sh if missing),
+    one process per repeat: best wall and CPU seconds of its stepping loop and of its start."""
+    python = COFMUPY_VENV / "bin" / "python"
+    if not python.is_file():
+        progress("(d) CoFmuPy: creating its venv, benchmarks/.venv-cofmupy")
+        done = subprocess.run(["sh", str(BENCH / "peers" / "setup_cofmupy.sh")], capture_output=True, text=True,
+                              env={**os.environ, "PYTHON": sys._base_executable})
+        if done.returncode != 0:
+            raise RuntimeError(f"benchmarks/peers/setup_cofmupy.sh failed: {(done.stdout + done.stderr).strip()}")
+    config = cofmupy_config(with_overrides(load_wiring(WIRING), stop=STOP), out / "cofmupy.json")
+    runs = []
+    for _ in range(REPEATS):
+        done = subprocess.run([str(python), str(BENCH / "peers" / "cofmupy_docking.py"), str(config), repr(STOP),
+                               repr(STEP)], capture_output=True, text=True, cwd=out)
+        if done.returncode != 0 or not done.stdout.strip():
+            raise RuntimeError(f"CoFmuPy exited {done.returncode}: {done.stderr.strip()}")
+        runs.append(json.loads(done.stdout.strip().splitlines()[-1]))
+    last = runs[0]["last"]
+    # its last recorded outputs are those after the last step, at t = STOP: our CSV's last row
+    miss = sum((last[f"plant.{n}"] - data[f"plant.{n}"].iloc[-1]) ** 2 for n in ("x", "y", "z")) ** 0.5
+    return {"loop": min(r["loop_wall"] for r in runs), "loop_cpu": min(r["loop_cpu"] for r in runs),
+            "start": min(r["start_wall"] for r in runs), "start_cpu": min(r["start_cpu"] for r in runs),
+            "version": runs[0]["cofmupy"], "fmpy": runs[0]["fmpy"], "steps": runs[0]["steps"], "miss": miss}
 
 
-def main() -> int:
+# --- the report ---
+
+def line(name: str, seconds: float, cpu: float | None = None, simulated: float = STOP, steps: int = STEPS) -> list[str]:
+    return [name, f"{steps / seconds:,.0f}", f"{seconds / steps * 1e6:,.1f}",
+            "-" if cpu is None else f"{cpu / steps * 1e6:,.1f}", f"{simulated / seconds:,.0f}x"]
+
+
+HEADER = ["what", "steps/s", "us/step (wall)", "us/step (CPU)", "real-time factor (wall)"]
+
+
+def not_measured(what: str, failures: dict[str, str]) -> str:
+    return f"Not measured: {failures.get(what, 'an earlier section it needs failed')}\n"
+
+
+def targets(m: dict) -> list[list[str]]:
+    """The targets of issue 16, each with its measured value from this run."""
+    out = []
+
+    def target(name: str, value: Callable[[], tuple[str, bool]], bound: str) -> None:
+        try:
+            shown, ok = value()
+        except (KeyError, TypeError, ZeroDivisionError):
+            shown, ok = "not measured", None
+        out.append([name, shown, bound, "-" if ok is None else met(ok)])
+
+    fmu_cpu = lambda: sum(m["fmu_cpu"].values())  # noqa: E731
+    fmu_wall = lambda: sum(m["fmu"].values())  # noqa: E731
+    target("stepping loop / sum of the three FMUs alone through fmpy, CPU time",
+           lambda: (f"{m['mission']['loop_cpu'] / fmu_cpu():.2f}x", m["mission"]["loop_cpu"] / fmu_cpu() <= 1.15),
+           "<= 1.15x")
+    target("the same, wall time",
+           lambda: (f"{m['mission']['loop'] / fmu_wall():.2f}x", m["mission"]["loop"] / fmu_wall() <= 1.15), "<= 1.15x")
+    for key, bound in (("process", 300), ("process_plots", 200)):
+        target(f"`{m[key]['command'] if key in m and m[key] else key}`, whole process, real-time factor",
+               lambda key=key, bound=bound: (f"{m[key]['end'] / m[key]['wall']:.0f}x",
+                                             m[key]["end"] / m[key]["wall"] >= bound), f">= {bound}x")
+    for mode in ("pitch", "depth"):
+        for law in ("SDRE", "SDRE-HOSMC"):
+            target(f"{law} controller step, {mode} mode, CPU",
+                   lambda mode=mode, law=law: (f"{m['sdre'][(mode, law)]:.0f} us", m["sdre"][(mode, law)] <= 100),
+                   "<= 100 us")
+    target("campaign per-case fixed overhead (reused instances, median of the later cases, CPU)",
+           lambda: (f"{m['campaign'].overhead:.3f} s", m["campaign"].overhead <= 0.1), "<= 0.1 s")
+    target("2-worker speedup on the 18-run docking matrix (cap beside it)",
+           lambda: (f"{m['campaign'].speedup:.2f}x (cap {m['campaign'].cap:.2f}x, "
+                    f"{m['campaign'].speedup / m['campaign'].cap:.1%} of it)",
+                    m["campaign"].speedup >= 1.72 and m["campaign"].speedup >= 0.96 * m["campaign"].cap),
+           ">= 1.72x and >= 96 % of the cap")
+    return out
+
+
+def commit() -> str:
+    def git(*args: str) -> str:
+        return subprocess.run(["git", "-C", str(ROOT), *args], capture_output=True, text=True).stdout.strip()
+    head = git("rev-parse", "--short", "HEAD") or "unknown"
+    return head + (" (with uncommitted changes)" if git("status", "--porcelain", "--untracked-files=no") else "")
+
+
+def busiest_load(started: dict[str, str], m: dict) -> float:
+    """The highest 1-minute load average seen: before, at each section's start, after."""
+    return max(float(load.split(",")[0]) for load in [started["load"], m["load_after"]] + [r[2] for r in LOG])
+
+
+def report(m: dict, failures: dict[str, str], started: dict[str, str]) -> str:
+    core, fmu, fmu_cpu, mission_ = m.get("core"), m.get("fmu"), m.get("fmu_cpu"), m.get("mission")
+    busiest = busiest_load(started, m)
+    parts = [
+        f"# Benchmark: docking mission, {STOP:g} s at {STEP:g} s ({STEPS} steps), best of {REPEATS}\n",
+        f"Run: `python benchmarks/run.py`, started {started['at']} on commit {started['commit']}, "
+        f"{m['minutes']:.1f} min. Machine: {os.cpu_count()} CPUs (os.cpu_count), Python {sys.version.split()[0]}. "
+        f"Load average (1, 5, 15 min): {started['load']} before, {m['load_after']} after; the benchmark's own "
+        "processes count in it. Wall times include waiting for a core; CPU times (user + system of this process, "
+        "or of the processes it waited for) leave that out.\n",
+        *([f"**Measured on a loaded machine**: the load average reached {busiest:.1f} on {os.cpu_count()} CPUs during "
+           "the run (run log at the end), so the wall times and the ratios built on them are not quiet-machine "
+           "numbers.\n"] if busiest >= (os.cpu_count() or 1) else []),
+        "## Targets of the performance issue (issue 16), from this run\n",
+        table(["target", "measured", "bound", "met"], targets(m)),
+    ]
+    if failures:
+        parts += ["Sections that failed, each with its error line:\n",
+                  "\n".join(f"- {what}: `{error}`" for what, error in failures.items()) + "\n"]
+    parts.append("## (a) component cores, direct\n")
+    if core:
+        parts.append(table(HEADER, [line(n, s) for n, s in core.items()] + [line("sum", sum(core.values()))]))
+    else:
+        parts.append(not_measured("(a) cores", failures))
+    parts.append("## (b) FMUs through fmpy, alone\n")
+    if fmu and fmu_cpu:
+        body = [line(n, s, fmu_cpu[n]) + ([f"{s / core[n]:.2f}"] if core else ["-"]) for n, s in fmu.items()]
+        parts.append(table(HEADER + ["(b)/(a), wall"], body + [line("sum", sum(fmu.values()), sum(fmu_cpu.values()))
+                                                                + ["-"]]))
+    else:
+        parts.append(not_measured("(b) FMUs alone", failures))
+    parts.append("## (c) the mission through the orchestrator\n")
+    body = []
+    if mission_:
+        body += [line("stepping loop (every output logged, CSV included)", mission_["loop"], mission_["loop_cpu"]),
+                 line("whole run in this process (set-up, initialization, planning, loop, CSV)", mission_["whole"],
+                      mission_["whole_cpu"])]
+    for key in ("process", "process_plots"):
+        p = m.get(key)
+        if p:
+            steps = round(p["end"] / STEP)
+            body.append(line(f"`{p['command']}`: the whole process to the docking, t = {p['end']:g} s, "
+                             f"{p['figures']} figures", p["wall"], p["cpu"], p["end"], steps))
+    if body:
+        parts.append(table(HEADER, body))
+    parts += [f"{what}: {not_measured(what, failures)}" for what in failures if what.startswith("(c)")]
+    parts.append(f"The whole processes: best of {PROCESS_REPEATS} each, real-time factor = simulated time / wall "
+                 "time; CPU per step over the steps to the docking.\n")
+    parts.append("## (d) the same FMUs in the peers\n")
+    body, notes = [], []
+    if m.get("libcosim"):
+        lc = m["libcosim"]
+        body.append(line(f"libcosim (libcosimpy {lc['version']}), simulate_until", lc["loop"], lc["loop_cpu"]))
+    else:
+        notes.append(f"libcosim: not measured: {failures.get('(d) libcosim', '-')}")
+    if m.get("cofmupy"):
+        cf = m["cofmupy"]
+        body.append(line(f"CoFmuPy {cf['version']} (fmpy {cf['fmpy']}), {cf['steps']} calls of Coordinator.do_step",
+                         cf["loop"], cf["loop_cpu"]))
+        notes.append(f"CoFmuPy: its own venv (benchmarks/peers/setup_cofmupy.sh), Jacobi, every output recorded in "
+                     f"memory (its default); its start (extraction, instantiation, initialization) {cf['start']:.2f} s "
+                     f"wall, {cf['start_cpu']:.2f} s CPU, not in the loop. Its setReal/getReal for every type are "
+                     "replaced by the typed calls (benchmarks/peers/cofmupy_docking.py), since the guidance has String "
+                     "parameters and Integer and Boolean outputs. Its convention (outputs read after the step, inputs "
+                     f"starting at 0) is our `exchange = \"delayed\"`; its position at {STOP:g} s is "
+                     f"{cf['miss']:.3f} m from ours.")
+    else:
+        notes.append(f"CoFmuPy: not measured: {failures.get('(d) CoFmuPy', '-')}")
+    if body:
+        parts.append(table(HEADER, body))
+    if mission_:
+        ratios = [[f"orchestrator loop / {name}", f"{mission_['loop'] / m[key]['loop']:.2f}",
+                   f"{mission_['loop_cpu'] / m[key]['loop_cpu']:.2f}"]
+                  for key, name in (("libcosim", "libcosim"), ("cofmupy", "CoFmuPy")) if m.get(key)]
+        if ratios:
+            parts.append(table(["ratio (same 6000 steps)", "wall", "CPU"], ratios))
+    parts.append("\n".join(f"- {n}" for n in notes) + "\n")
+    parts.append("## (e) controller core per step, by law (outputs + advance, both fin loops on the law; "
+                 "wall clock)\n")
+    parts.append(cost_table({law: s / STEPS * 1e6 for law, s in m["laws"].items()}) if m.get("laws")
+                 else not_measured("(e) laws", failures))
+    parts.append(f"{SDRE_HEADING}\n")
+    parts.append(m["sdre_text"] if m.get("sdre_text") else not_measured("(e2) SDRE", failures))
+    for key, what, heading in (("state", "(f) state", "## (f) FMU state save and restore"),
+                               ("isolation", "(g) isolation", "## (g) Crash isolation and CSV durability")):
+        parts.append(m[key] if m.get(key) else f"{heading}\n\n" + not_measured(what, failures))
+    parts.append(campaign_section(m["campaign"]) if m.get("campaign") else
+                 "## (h) Campaign: per-case overhead, 1 and 2 workers\n\n" + not_measured("(h) campaign", failures))
+    parts += ["## Run log: when each section started, and the load average then\n",
+              table(["elapsed (min:s)", "section", "load average (1, 5, 15 min)"], LOG)]
+    return "\n".join(parts)
+
+
+def readme_block(m: dict, started: dict[str, str]) -> str:
+    """The README's performance block, from this run."""
+    body = []
+    if m.get("core"):
+        body.append(("the three cores, stepped directly in Python", sum(m["core"].values()), STOP, STEPS))
+    if m.get("fmu"):
+        body.append(("the three FMUs, each alone through fmpy (sum)", sum(m["fmu"].values()), STOP, STEPS))
+    if m.get("mission"):
+        body.append(("the mission through our master (stepping loop)", m["mission"]["loop"], STOP, STEPS))
+    for key in ("process", "process_plots"):
+        if m.get(key):
+            p = m[key]
+            body.append((f"`{p['command']}`, the whole process ({p['end']:g} s simulated)", p["wall"], p["end"],
+                         round(p["end"] / STEP)))
+    for key, name in (("libcosim", "libcosim"), ("cofmupy", "CoFmuPy")):
+        if m.get(key):
+            body.append((f"the same FMUs through {name} (stepping)", m[key]["loop"], STOP, STEPS))
+    lines = ["| | per step (wall) | real-time factor |", "| --- | --- | --- |"]
+    lines += [f"| {name} | {seconds / steps * 1e6:,.0f} us | {simulated / seconds:,.0f}x |"
+              for name, seconds, simulated, steps in body]
+    text = [f"From the run of {started['at']} on commit {started['commit']}, {os.cpu_count()} CPUs, load average "
+            f"{started['load']} before and {m['load_after']} after"
+            + (f"; **a loaded machine** (the load average reached {busiest_load(started, m):.1f})."
+               if busiest_load(started, m) >= (os.cpu_count() or 1) else ".")]
+    if m.get("mission"):
+        peers = [f"{m['mission']['loop'] / m[key]['loop']:.2f} of {name}'s" for key, name in
+                 (("libcosim", "libcosim"), ("cofmupy", "CoFmuPy")) if m.get(key)]
+        if peers:
+            text.append(f"Our master's stepping loop takes {' and '.join(peers)} time on the same FMUs (wall).")
+    if m.get("sdre"):
+        by_mode = {mode: [us for (mode_, _), us in m["sdre"].items() if mode_ == mode] for mode in ("pitch", "depth")}
+        text.append("An SDRE or SDRE-HOSMC controller step costs " + " and ".join(
+            f"{min(v):.0f}-{max(v):.0f} us of CPU in {mode} mode" for mode, v in by_mode.items() if v) + ".")
+    if m.get("campaign"):
+        c = m["campaign"]
+        text.append(f"A campaign's per-case fixed overhead is {c.overhead:.3f} s of CPU with reused instances"
+                    + (f"; the 18-run docking matrix runs {c.speedup:.2f}x faster on two workers against a measured "
+                       f"cap of {c.cap:.2f}x" if c.walls else "") + ".")
+    text.append("Every other number (FMU state, crash isolation) and the performance issue's targets, met or not, "
+                "are in [benchmarks/results.md](benchmarks/results.md).")
+    return "\n".join([README_BEGIN, "", "\n".join(lines), "", "\n".join(text), "", README_END])
+
+
+def write_readme(table_text: str) -> None:
+    readme = ROOT / "README.md"
+    text = readme.read_text(encoding="utf-8")
+    begin, end = text.find(README_BEGIN), text.find(README_END)
+    if begin < 0 or end < begin:
+        sys.exit(f"benchmarks: {readme} has no {README_BEGIN} ... {README_END} block to rewrite")
+    readme.write_text(text[:begin] + table_text + text[end + len(README_END):], encoding="utf-8")
+
+
+def measure(work: Path, peers: bool) -> tuple[dict, dict[str, str]]:
+    m, failures = {}, {}
+    m["mission"] = attempt("(c) the mission, stepping loop and whole run", lambda: mission(work), failures)
+    data = m["mission"]["data"] if m["mission"] else None
+    wiring = load_wiring(WIRING)
+    if data is not None:
+        params = guidance_parameters(wiring.components["guidance"].parameters)
+        m["core"] = attempt("(a) cores", lambda: {"plant": plant_core(data), "controller (SMC)": controller_core(data),
+                                                  "guidance": guidance_core(data, params)}, failures)
+        alone = stepped_alone(wiring)
+        m["fmu"] = attempt("(b) FMUs alone", lambda: {n: fmu_stepped(*how, data) for n, how in alone.items()},
+                           failures)
+        m["fmu_cpu"] = attempt("(b) FMUs alone, CPU time", lambda: {
+            n: fmu_stepped(*how, data, clock=time.process_time) for n, how in alone.items()}, failures)
+        m["laws"] = attempt("(e) laws", lambda: {law: controller_core(data, law)
+                                                 for law in ("smc", "hosmc", "sdre", "sdre_hosmc")}, failures)
+    m.update(attempt("(c) auv-cosim run, without and with figures", lambda: auv_cosim_processes(work), failures)
+             or {})
+    m["libcosim"] = attempt("(d) libcosim", lambda: libcosim(work), failures)
+    if not peers:
+        failures["(d) CoFmuPy"] = "skipped (--no-peers)"
+    elif data is not None:
+        m["cofmupy"] = attempt("(d) CoFmuPy", lambda: cofmupy(work, data), failures)
+    sdre = attempt("(e2) SDRE", lambda: sdre_section(work), failures)
+    if sdre:
+        m["sdre_text"], m["sdre"] = sdre
+    m["state"] = attempt("(f) state", lambda: state_section(work), failures)
+    m["isolation"] = attempt("(g) isolation", lambda: isolation_section(work), failures)
+    m["campaign"] = attempt("(h) campaign", lambda: measure_campaign(work, speedup=True), failures)
+    return m, failures
+
+
+def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.md", help="Markdown report")
+    parser.add_argument("--out", type=Path, default=BENCH / "results.md", help="Markdown report")
+    parser.add_argument("--readme", action="store_true", help="also rewrite the README's performance table")
+    parser.add_argument("--no-peers", action="store_true", help="leave CoFmuPy out (no venv of its own)")
     args = parser.parse_args()
     if not all((FMUS / f"{n}.fmu").is_file() for n in ("AuvPlant", "AuvController", "AuvGuidance")):
         sys.exit("benchmarks: build the FMUs first: auv-cosim build")
+    started = {"at": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+               "commit": commit(), "load": load_average()}
+    start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="auvcosim_bench_") as tmp:
-        work = Path(tmp)
-        data, loop, whole = mission(work)
-        wiring = load_wiring(WIRING)
-        params = guidance_parameters(wiring.components["guidance"].parameters)
-        core = {"plant": plant_core(data), "controller (SMC)": controller_core(data), "guidance": guidance_core(data, params)}
-        fmu = {name: fmu_stepped(*how, data) for name, how in stepped_alone(wiring).items()}
-        peer = libcosim(work)
-        laws = {law: controller_core(data, law) for law in ("smc", "hosmc", "sdre", "sdre_hosmc")}
-        states = state_section(work)
-        campaign = campaign_section(work, speedup=False)
-    header = ["what", "steps/s", "us/step", "real-time factor"]
-    core_sum = sum(core.values())
-    report = [
-        f"# Benchmark: docking mission, {STOP:g} s at {STEP:g} s ({STEPS} steps), best of {REPEATS}\n",
-        f"Machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}. Run: `python benchmarks/run.py`.\n",
-        "## (a) component cores, direct\n", table(header, [line(n, s) for n, s in core.items()]
-                                                   + [line("sum", core_sum)]),
-        "## (b) FMUs through fmpy, alone\n", table(header + ["(b)/(a)"], [line(n, s) + [f"{s / core[n]:.2f}"]
-                                                                          for n, s in fmu.items()]),
-        "## (c) the mission through the orchestrator, (d) through libcosim\n",
-        table(header, [line("(c) orchestrator, stepping loop", loop),
-                       line("(c) orchestrator, whole run (set-up, planning, CSV)", whole)]
-              + ([line("(d) libcosim, simulate_until", peer)] if peer else [])),
-        "## Ratios and targets\n",
-        table(["ratio", "measured", "target", "met"], [
-            ["(c)/sum(a): orchestrator overhead", f"{loop / core_sum:.2f}", "<= 1.2", _met(loop / core_sum <= 1.2)],
-            ["real-time factor of the mission (loop)", f"{STOP / loop:.0f}x", ">= 300x", _met(STOP / loop >= 300)],
-            ["(c)/(d): orchestrator vs libcosim", f"{loop / peer:.2f}" if peer else "-", "<= 1", _met(bool(peer) and loop <= peer)],
-        ]),
-        "## (e) controller core per step, by law (outputs + advance, both fin loops on the law)\n",
-        cost_table({law: s / STEPS * 1e6 for law, s in laws.items()}),
-        states,
-        campaign,
-    ]
-    args.out.write_text("\n".join(report), encoding="utf-8")
-    print("\n".join(report))
+        m, failures = measure(Path(tmp), peers=not args.no_peers)
+    m["minutes"], m["load_after"] = (time.perf_counter() - start) / 60, load_average()
+    text = report(m, failures, started)
+    args.out.write_text(text, encoding="utf-8")
+    print(text)
     print(f"written: {args.out}")
-
-
-def _met(ok: bool) -> str:
-    return "yes" if ok else "**no**"
+    if args.readme:
+        write_readme(readme_block(m, started))
+        print(f"written: {ROOT / 'README.md'} (performance table)")
+    sys.stdout.flush()
+    os._exit(1 if failures and set(failures) != {"(d) CoFmuPy"} else 0)  # pythonfmu's finalizer (docs/fmi-notes.md)
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as in benchmarks/run.py, f
 
 import pandas as pd  # noqa: E402
 
-from run import FMUS, ROOT, STOP, WIRING, _met, best, controller_inputs, table  # noqa: E402
+from common import FMUS, ROOT, STOP, WIRING, best, controller_inputs, load_average, met, table  # noqa: E402
 
 from auv_cosim.components.controller import loop as fin_loop  # noqa: E402
 from auv_cosim.components.controller.controller import AuvController  # noqa: E402
@@ -126,19 +126,17 @@ def controller_step(parameters: ControllerParameters, inputs: list[ControllerInp
     return tuple(best(lambda: measure(clock)) / len(inputs) * 1e6 for clock in (CLOCK, time.perf_counter))
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "sdre.md", help="Markdown report")
-    parser.add_argument("--against", metavar="REV", help="also time the step with sdre.py at this git revision")
-    args = parser.parse_args()
-    other = solver_at(args.against) if args.against else None
-    if not (FMUS / "AuvController.fmu").is_file():
-        sys.exit("benchmarks: build the FMUs first: auv-cosim build")
-    load_before = os.getloadavg()
-    with tempfile.TemporaryDirectory(prefix="auvcosim_bench_") as tmp:
-        sources = {"docking, pitch mode": (docking_inputs(Path(tmp)), "pitch"),
-                   "Case Study II depth step, depth mode": (case_study_inputs(), "depth")}
-    solves, steps = [], []
+HEADING = "## (e2) The SDRE laws: the Riccati solve alone and the controller step"
+
+
+def sdre_section(work: Path, other: type[SdreSolver] | None = None,
+                 against: str = "") -> tuple[str, dict[tuple[str, str], float]]:
+    """The two tables (with `other`, the solver at revision `against`, timed beside this tree's), and the
+    controller step's CPU us by (depth mode, law name)."""
+    load_before = load_average()
+    sources = {"docking, pitch mode": (docking_inputs(work), "pitch"),
+               "Case Study II depth step, depth mode": (case_study_inputs(), "depth")}
+    solves, steps, step_cpu = [], [], {}
     for source, (inputs, mode) in sources.items():
         controller = AuvController(ControllerParameters(heading_law="sdre", depth_law="sdre", depth_mode=mode))
         for loop in (controller.heading, controller.depth):
@@ -151,43 +149,52 @@ def main() -> int:
         for law, name in LAWS.items():
             parameters = ControllerParameters(heading_law=law, depth_law=law, depth_mode=mode)
             fast = controller_step(parameters, inputs)
-            against = []
+            step_cpu[(mode, name)] = fast[0]
+            at_revision = []
             if other is not None:
                 fin_loop.SdreSolver = other
                 try:
                     at = controller_step(parameters, inputs)
                 finally:
                     fin_loop.SdreSolver = SdreSolver
-                against = [f"{at[0]:.1f} / {at[1]:.1f}"]
+                at_revision = [f"{at[0]:.1f} / {at[1]:.1f}"]
             SdreSolver.solve = scipy_every_call
             try:
                 before = controller_step(parameters, inputs[:BASELINE])
             finally:
                 SdreSolver.solve = WARM_STARTED
-            steps.append([source, name, f"{before[0]:.0f} / {before[1]:.0f}", *against, f"{fast[0]:.1f} / {fast[1]:.1f}",
-                          f"{before[0] / fast[0]:.0f}x", _met(fast[0] <= 100.0)])
-    load_after = os.getloadavg()
-    report = [
-        "# Benchmark: the SDRE laws, best of 3\n",
-        f"Machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}; load average (1, 5, 15 min) "
-        f"{_load(load_before)} before, {_load(load_after)} after. Run: `python benchmarks/sdre.py"
-        f"{' --against ' + args.against if args.against else ''}`.\n",
-        "## (1) the Riccati solve alone, per fin loop (CPU us per call)\n",
+            steps.append([source, name, f"{before[0]:.0f} / {before[1]:.0f}", *at_revision,
+                          f"{fast[0]:.1f} / {fast[1]:.1f}", f"{before[0] / fast[0]:.0f}x", met(fast[0] <= 100.0)])
+    text = "\n".join([
+        f"Load average (1, 5, 15 min) {load_before} before, {load_average()} after. Alone: `python benchmarks/sdre.py"
+        f"{' --against ' + against if against else ''}`.\n",
+        "(1) The Riccati solve alone, per fin loop (CPU us per call):\n",
         table(["inputs", "loop (states)", "scipy every call", "warm-started", "speed-up", "calls that needed scipy"],
               solves),
-        "## (2) the controller core step, outputs + advance (us per step, CPU / wall clock)\n",
-        table(["inputs", "law", "scipy every step", *([f"warm-started at {args.against}"] if other else []),
+        "(2) The controller core step, outputs + advance (us per step, CPU / wall clock):\n",
+        table(["inputs", "law", "scipy every step", *([f"warm-started at {against}"] if other else []),
                "warm-started", "speed-up (CPU)", "<= 100 us (CPU)"], steps),
-    ]
-    args.out.write_text("\n".join(report), encoding="utf-8")
-    print("\n".join(report))
+    ])
+    return text, step_cpu
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "sdre.md", help="Markdown report")
+    parser.add_argument("--against", metavar="REV", help="also time the step with sdre.py at this git revision")
+    args = parser.parse_args()
+    other = solver_at(args.against) if args.against else None
+    if not (FMUS / "AuvController.fmu").is_file():
+        sys.exit("benchmarks: build the FMUs first: auv-cosim build")
+    with tempfile.TemporaryDirectory(prefix="auvcosim_bench_") as tmp:
+        text, _ = sdre_section(Path(tmp), other, args.against or "")
+    report = (f"# Benchmark: the SDRE laws, best of 3\n\nMachine: {os.cpu_count()} cores, Python "
+              f"{sys.version.split()[0]}.\n\n{text}")
+    args.out.write_text(report, encoding="utf-8")
+    print(report)
     print(f"written: {args.out}")
     sys.stdout.flush()
     os._exit(0)  # pythonfmu's finalizer can crash an exiting interpreter with FMUs loaded (docs/fmi-notes.md)
-
-
-def _load(averages: tuple[float, float, float]) -> str:
-    return ", ".join(f"{a:.1f}" for a in averages)
 
 
 if __name__ == "__main__":

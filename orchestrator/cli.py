@@ -225,20 +225,24 @@ def _run(args: argparse.Namespace) -> int:
 
 def _simulate(args: argparse.Namespace, wiring: Wiring) -> int:
     from .execution import run
+    from .figure_worker import FigureWorker
     from .metadata import sidecar
-    from .plots import plot_figure_set, plot_results
     from .wiring import with_overrides
 
     wiring = with_overrides(wiring, args.stop, args.step, args.set, real_time=args.real_time)
     out_dir = args.out or wiring.output.dir or Path("out") / args.wiring.stem
     say = (lambda text: None) if args.quiet else (lambda text: print(text, file=sys.stderr))
-    result = run(wiring, out_dir, progress=not args.quiet and not args.json and sys.stderr.isatty(), say=say,
-                 verbose=args.verbose, isolate=args.isolate)
+    # figures are drawn by a worker that imports matplotlib while the run steps (figure_worker.py)
+    worker = FigureWorker(wiring.output.figures) if wiring.output.plots and not args.no_plots else None
     figures: list[Path] = []
-    if wiring.output.plots and not args.no_plots and result.steps > 0:
-        figures = plot_results(result.csv, out_dir)
-        if wiring.output.figures:
-            figures += plot_figure_set(wiring.output.figures, result.csv, result.system, out_dir)
+    try:
+        result = run(wiring, out_dir, progress=not args.quiet and not args.json and sys.stderr.isatty(), say=say,
+                     verbose=args.verbose, isolate=args.isolate)
+        if worker is not None and result.steps > 0:
+            figures = worker.draw(result.csv, result.system, out_dir)
+    finally:
+        if worker is not None:
+            worker.close()
     if args.json:
         print_json({"status": result.status, "message": result.message, "steps": result.steps,
                     "end_time": result.end_time, "wall_time": result.wall_time,

@@ -1,6 +1,7 @@
 """A campaign's per-case fixed cost and its 2-worker speedup: `python benchmarks/campaign.py [--out FILE] [--speedup]`.
 
-On the 18-run docking matrix (examples/campaigns/docking_matrix.toml; --campaign for another):
+On the docking matrix (examples/campaigns/docking_matrix.toml, 36 runs since its guidance-profile axis,
+18 when results.md was measured; --campaign for another):
 
 - **Per-case fixed overhead**, in CPU time of this process (time.process_time, so
   that other processes' load does not count): a case's run_case minus its

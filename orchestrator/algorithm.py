@@ -26,10 +26,12 @@ whole number of steps does not reach is shortened to end at the stop time.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from operator import itemgetter
 from typing import Any
 
 from .errors import SimulationError
-from .fmu_import import Instance
+from .fmu_import import Instance, fast_view
 from .loops import LoopStatistics, Relaxation
 from .system import System
 
@@ -50,18 +52,22 @@ class Master:
             inst.feedthrough = inst.name in system.feedthrough
         self.order = [instances[n] for n in system.order]
         self.exchange_order = [instances[n] for n in system.exchange_order]
-        self.routes: dict[str, list[tuple[Any, int, Any, int, float, float]]] = {n: [] for n in instances}
-        for l in system.links:
-            src = instances[l.source].outputs[l.output.type]
-            dst = instances[l.target].inputs[l.input.type]
-            self.routes[l.source].append((dst.values, dst.names.index(l.input.name),
-                                          src.values, src.names.index(l.output.name), l.gain, l.offset))
+        self.routes = {n: _router([l for l in system.links if l.source == n], instances) for n in instances}
         position = {n: i for i, n in enumerate(system.exchange_order)}
         # a feedthrough component whose source is read after it needs extra exchange passes
         self.exact_exchange = not system.loops and all(
             position[l.source] < position[l.target] for l in system.links
             if l.target in system.feedthrough and l.source != l.target)
+        # the exact exchange pass and, when it is all there is to a step (Jacobi at one rate), the
+        # inputs set before the step, as lists of bound calls: a step then makes no decision per instance
+        self._exchange_calls = [call for inst in self.exchange_order for call in (
+            (inst.push_inputs,) if inst.feedthrough else ()) + (inst.pull_outputs, self.routes[inst.name])]
+        self.plain = (self.exact_exchange and self.all_single_rate and not (
+            self.gauss_seidel or self.delayed or e.coupling == "iterative"))
+        self._pushes_before_step = [inst.push_inputs for inst in self.order if not inst.feedthrough]
         self._describe_inputs()
+        self._real_outputs = [(inst.name, inst.outputs["Real"].names, fast_view(inst.outputs["Real"].values))
+                              for inst in instances.values() if "Real" in inst.outputs]
         # the loop's torn inputs: set from an output read after them in a pass (algebraic loops only)
         torn = {(l.target, l.input.name) for l in system.links if system.loops and l.input.type == "Real"
                 and l.target in system.feedthrough and position[l.source] >= position[l.target]}
@@ -81,8 +87,7 @@ class Master:
     # -- exchange -----------------------------------------------------------------
 
     def _propagate(self, instance: Instance) -> None:
-        for dst, i, src, j, gain, offset in self.routes[instance.name]:
-            dst[i] = src[j] if gain == 1.0 and offset == 0.0 else gain * src[j] + offset
+        self.routes[instance.name]()
 
     def _pass(self, sequence: list[Instance], push_all: bool) -> None:
         for inst in sequence:
@@ -177,7 +182,8 @@ class Master:
         if self.delayed:
             return
         if self.exact_exchange:
-            self._pass(self.exchange_order, False)
+            for call in self._exchange_calls:
+                call()
         else:
             self._settle(self.exchange_order, False, "output exchange", t, self.experiment.loop_iterations)
 
@@ -213,6 +219,15 @@ class Master:
         asked to terminate (discard + fmi2Terminated); the step then ends without any further
         exchange, as the standard allows such an instance no more inputs (see `final_point`)."""
         t = self.t0 + k * self.h
+        if self.plain:
+            for push in self._pushes_before_step:
+                push()
+            h = self.h if k + 1 < self.steps else self.experiment.span(k)
+            terminated = [inst for inst in self.order if inst.do_step(t, h) == 2]
+            if not terminated:
+                for call in self._exchange_calls:
+                    call()
+            return terminated
         terminated = []
         if self.gauss_seidel:
             for inst in self.order:
@@ -315,10 +330,42 @@ class Master:
 
     def first_non_finite(self) -> str | None:
         """Name of the first NaN/Inf among the exchanged Real outputs, if any."""
-        for inst in self.instances.values():
-            buf = inst.outputs.get("Real")
-            if buf is not None and not math.isfinite(sum(buf.values)):
-                for name, value in zip(buf.names, buf.values):
+        for component, names, values in self._real_outputs:
+            if not math.isfinite(sum(values)):
+                for name, value in zip(names, values):
                     if not math.isfinite(value):
-                        return f"{inst.name}.{name}"
+                        return f"{component}.{name}"
         return None
+
+
+def _router(links: list[Any], instances: dict[str, Instance]) -> Callable[[], None]:
+    """Copies one source's outputs into the inputs they are connected to. Each run of connections
+    into consecutive slots of one input buffer is one slice assignment from a C-level gather
+    (operator.itemgetter), so a step does no Python-level work per signal; a connection with a
+    gain or offset applies it, gain * x + offset, and one without copies the value as it is."""
+    runs: list[tuple[Any, int, Any, list[tuple[int, float, float]], bool]] = []  # dst, first slot, src, slots, unity
+    for l in links:
+        out, into = instances[l.source].outputs[l.output.type], instances[l.target].inputs[l.input.type]
+        slot, unity = into.names.index(l.input.name), l.gain == 1.0 and l.offset == 0.0
+        source = (out.names.index(l.output.name), l.gain, l.offset)
+        last = runs[-1] if runs else None
+        if last and last[0] is into.values and last[2] is out.values and last[4] == unity and (
+                last[1] + len(last[3]) == slot):
+            last[3].append(source)
+        else:
+            runs.append((into.values, slot, out.values, [source], unity))
+    prepared = [(dst, first, first + len(slots), _gather(slots, unity), src) for dst, first, src, slots, unity in runs]
+
+    def route() -> None:
+        for dst, first, end, gather, src in prepared:
+            dst[first:end] = gather(src)
+    return route
+
+
+def _gather(slots: list[tuple[int, float, float]], unity: bool) -> Callable[[Any], Any]:
+    """The values at these (slot, gain, offset) of a buffer, as a sequence."""
+    if not unity:
+        return lambda values: [gain * values[j] + offset for j, gain, offset in slots]
+    if len(slots) == 1:
+        return itemgetter(slice(slots[0][0], slots[0][0] + 1))
+    return itemgetter(*(j for j, _, _ in slots))

@@ -21,7 +21,7 @@ from .algorithm import Master
 from . import stopping as stop_signals
 from .errors import SimulationError
 from .fmi3 import Instance3
-from .fmu_import import Instance, Variable, extract_fmu
+from .fmu_import import Instance, Variable, extract_fmu, fast_view
 from .isolation import IsolatedInstance
 from .loops import LoopStatistics
 from .manipulators import ScheduledEvents
@@ -272,7 +272,7 @@ def _sampler(system: System, instances: dict[str, Instance]) -> Callable[[], lis
         inst = instances[component]
         buffers = inst.outputs if variable.causality == "output" else inst.inputs
         buf = buffers[variable.type]
-        sources.append((buf.values, buf.names.index(variable.name)))
+        sources.append((fast_view(buf.values), buf.names.index(variable.name)))
     return lambda: [values[i] for values, i in sources]
 
 

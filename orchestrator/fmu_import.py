@@ -225,6 +225,16 @@ class _StringBuffers(_Buffers):
         self.values[:] = [""] * self.size
 
 
+def fast_view(values: Any) -> Any:
+    """A buffer's values as a sequence that Python iterates and indexes at C speed: a memoryview
+    in the native format over a ctypes array of numbers, which reads the same memory and so sees
+    every later change; anything else (a list of str) as it is."""
+    code = getattr(getattr(values, "_type_", None), "_type_", None)
+    if isinstance(values, ctypes.Array) and isinstance(code, str) and code in "bBhHiIlLqQfd?":
+        return memoryview(values).cast("B").cast(code)
+    return values
+
+
 def make_buffers(kind: str, variables: list[Variable]) -> _Buffers:
     return _StringBuffers(variables) if kind == "String" else _Buffers(CTYPES[kind], variables)
 

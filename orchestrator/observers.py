@@ -44,24 +44,32 @@ class CsvObserver:
 
     Numbers are written with repr (shortest round trip), Booleans as 0/1,
     Enumerations as their value, Strings quoted by the csv module's rules.
-    Rows are formatted with one %-format, the hot path of a run; the columns
-    that hold strings are found in the first row (their buffers hold str).
-    Rows are written whole, at least every ``flush_seconds`` of wall time and
-    on finish, each time in one write of complete lines: a process killed at
-    any moment leaves a valid CSV that lacks at most the rows of the last
-    ``flush_seconds`` (measured in benchmarks/isolation.py, docs/reliability.md).
+    A row's values are kept as they come and formatted in blocks of up to
+    ``BLOCK`` rows by one %-format, the hot path of a run (one call per block
+    costs less than one per row; the text is the same); the columns that hold
+    strings are found in the first row (their buffers hold str). Rows are
+    written whole, at least every ``flush_seconds`` of wall time and on
+    finish, each time in one write of complete lines, the block begun so far
+    included: a process killed at any moment leaves a valid CSV that lacks at
+    most the rows of the last ``flush_seconds`` (measured in
+    benchmarks/isolation.py, docs/reliability.md).
     """
+
+    BLOCK = 64
 
     def __init__(self, path: Path, flush_seconds: float = 0.5) -> None:
         self.path = path
         self._flush_seconds = flush_seconds
         self._fd = -1
-        self._format = ""
+        self._row_format = ""
+        self._block_format = ""
+        self._width = self._block_size = 0  # values in a row, its time included, and in a block
         self._texts: tuple[int, ...] | None = None  # indices of the String columns, from the first row
-        self._pending: list[str] = []
+        self._block: list[Any] = []  # the values of the rows not formatted yet, row after row, each time first
+        self._pending: list[str] = []  # text not written yet: the header, blocks of rows
         self._last_flush = 0.0
         self._size = 0  # bytes of whole rows in the file
-        self._times: list[float | None] = []  # of the pending rows (None: the header)
+        self._times: list[float | None] = []  # of the formatted pending rows (None: the header)
         self.written_until: float | None = None  # time of the last row in the file
         self.rows = 0
 
@@ -78,20 +86,40 @@ class CsvObserver:
     def observe(self, t: float, row: list[Any]) -> None:
         if self._texts is None:
             self._texts = tuple(i for i, value in enumerate(row) if isinstance(value, str))
-            # one %-format for the whole row: the time as on the step grid, then repr of the values
-            # (shortest round-trip floats, and ints) and %s of the quoted strings
-            self._format = ",".join(["%r", *("%s" if isinstance(v, str) else "%r" for v in row)]) + "\n"
+            # one row's format: the time as on the step grid, then repr of the values (shortest
+            # round-trip floats, and ints) and %s of the quoted strings
+            self._row_format = ",".join(["%r", *("%s" if isinstance(v, str) else "%r" for v in row)]) + "\n"
+            self._block_format = self._row_format * self.BLOCK
+            self._width = 1 + len(row)
+            self._block_size = self._width * self.BLOCK
         if self._texts:
             row = list(row)
             for i in self._texts:
                 row[i] = csv_field(row[i])
-        self._pending.append(self._format % (grid_time(t), *row))
-        self._times.append(t)
+        block = self._block
+        block.append(t)
+        block += row
         self.rows += 1
+        if len(block) == self._block_size:
+            self._format_block()
         if time.perf_counter() - self._last_flush > self._flush_seconds:
             self._flush()
 
+    def _format_block(self) -> None:
+        """The rows observed since the last block, as text in the pending writes."""
+        block, width = self._block, self._width
+        rows = len(block) // width
+        del block[rows * width:]  # a row begun when a signal's handler finishes the run is not one
+        times = block[::width]
+        self._times += times
+        block[::width] = map(grid_time, times)
+        text = self._block_format if rows == self.BLOCK else self._row_format * rows
+        self._pending.append(text % tuple(block))
+        block.clear()
+
     def _flush(self) -> None:
+        if self._block:
+            self._format_block()
         if not self._pending:  # finish right after a flush
             return
         data = "".join(self._pending).encode("utf-8")

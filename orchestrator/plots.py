@@ -18,6 +18,9 @@ from .system import System
 
 MAX_PANELS = 12
 TIME_LABEL = "time [s]"  # the one time axis of every plot
+# Figure margins and gaps in inches: for the title, the time axis, between rows, right of the
+# panels and beside each text; left of each column, what its y tick labels and y label measure.
+_TITLE, _TIME_AXIS, _ROW_GAP, _RIGHT, _PAD = 0.45, 0.5, 0.22, 0.15, 0.1
 
 
 def plot_results(csv: Path, out_dir: Path) -> list[Path]:
@@ -49,13 +52,49 @@ def plot_results(csv: Path, out_dir: Path) -> list[Path]:
                 lowest.xaxis.set_tick_params(labelbottom=True)
                 lowest.set_xlabel(TIME_LABEL)
             fig.suptitle(f"{component}: logged signals")
-            fig.tight_layout()
+            place_panels(fig, axes)
             suffix = f"_{part + 1}" if len(columns) > MAX_PANELS else ""
             path = out_dir / f"{component}{suffix}.png"
             fig.savefig(path, dpi=110)
             plt.close(fig)
             written.append(path)
     return written
+
+
+def place_panels(fig: Any, axes: Any) -> None:
+    """Margins and gaps that fit each column's y tick labels and y label, the time axis and the title.
+
+    What fig.tight_layout() finds for these figures, from the widths of the y tick labels alone:
+    tight_layout lays out every text of the figure in an extra pass before the figure is drawn,
+    a third of the time of these plots."""
+    renderer = fig.canvas.get_renderer()
+    width, height = fig.get_size_inches()
+    nrows, ncols = axes.shape
+    room = [max((_y_labels_width(ax, renderer) for ax in column if ax.get_visible()), default=0.0) + _PAD
+            for column in axes.T]
+    room[1:] = [r + _PAD for r in room[1:]]  # clear of the panel to the left too
+    panel_width = (width - sum(room) - _RIGHT) / ncols
+    panel_height = (height - _TITLE - _TIME_AXIS - _ROW_GAP * (nrows - 1)) / nrows
+    fig.subplots_adjust(left=room[0] / width, right=1.0 - _RIGHT / width, top=1.0 - _TITLE / height,
+                        bottom=_TIME_AXIS / height, wspace=sum(room[1:]) / max(ncols - 1, 1) / panel_width,
+                        hspace=_ROW_GAP / panel_height)
+
+
+def _y_labels_width(ax: Any, renderer: Any) -> float:
+    """Inches left of an axes taken by its y tick marks, tick labels and y label."""
+    from matplotlib import rcParams
+    from matplotlib.font_manager import FontProperties
+
+    low, high = sorted(ax.get_ylim())
+    ticks = [v for v in ax.yaxis.get_major_locator()() if low <= v <= high]
+    font = FontProperties(size=rcParams["ytick.labelsize"])
+    widest = max((renderer.get_text_width_height_descent(label, font, ismath="$" in label)[0]
+                  for label in ax.yaxis.get_major_formatter().format_ticks(ticks) if label), default=0.0)
+    label = ax.yaxis.label
+    label_height = (renderer.get_text_width_height_descent("Ag", label.get_fontproperties(), ismath=False)[1]
+                    if label.get_text() else 0.0)
+    points = rcParams["ytick.major.size"] + rcParams["ytick.major.pad"] + rcParams["axes.labelpad"]
+    return (widest + label_height) / renderer.dpi + points / 72.0
 
 
 def draw_signal(ax: Any, time: Any, values: Any, name: str, meta: dict[str, Any]) -> None:

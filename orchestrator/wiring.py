@@ -12,6 +12,7 @@ import re
 import reprlib
 import tomllib
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -58,7 +59,7 @@ class Experiment:
     loop_relaxation: str | float = "aitken"  # or a constant factor in (0, 2)
     coupling: str = "explicit"  # or "iterative": each step repeated with rollback until its inputs converge
 
-    @property
+    @cached_property  # read at every step
     def steps(self) -> int:
         """Number of communication steps; the last one is shortened to end at stop."""
         return max(0, math.ceil((self.stop - self.start) / self.step - STEP_TOLERANCE))

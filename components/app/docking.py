@@ -100,16 +100,15 @@ class DockingMetric:
     def measure(self, settings: Any, data: Any, system: System) -> dict[str, float]:
         if not settings:
             return {}
-        from ..guidance.geometry import DockingGeometry
         from ..guidance.mission import Phase
         from ..mission.arrival import along_axis, rms_track_error
-        from ..mission.figures import arrival_of
+        from ..mission.figures import arrival_of, docking_target
 
         plant, guidance = roles(system)
-        params = _guidance_parameters(system, guidance)
-        geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
-        dock, axis = tuple(geometry.dock), tuple(geometry.axis)
-        arrival = arrival_of(data, geometry, plant)
+        start = tuple(float(data[f"{plant}.{v}"].iloc[0]) for v in "xyz")
+        target = docking_target(_guidance_parameters(system, guidance), start)
+        dock, axis = tuple(target.dock), tuple(target.axis)
+        arrival = arrival_of(data, target, plant)
         metrics = {f"docking.{name}": float(getattr(arrival, name)) if arrival else math.nan
                    for name in ARRIVAL_FIELDS}
         last = data.iloc[-1]
@@ -119,7 +118,7 @@ class DockingMetric:
             *(data[f"{guidance}.{v}"].to_numpy() for v in track), stage=Phase.DOCKING_PREPARATION) \
             if track else math.nan
         for before in _planes(settings):
-            upstream = arrival_of(data, geometry, plant, before)
+            upstream = arrival_of(data, target, plant, before)
             metrics.update({upstream_column(before, name): float(getattr(upstream, name)) if upstream else math.nan
                             for name in UPSTREAM_FIELDS})
         return metrics

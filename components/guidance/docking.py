@@ -2,9 +2,12 @@
 
 Homing (section 4.6.1) runs the virtual vehicle down the potential field to its minimum, the
 entry gate of ``DockingGeometry``; docking preparation (section 4.6.2, Algorithm 1) runs it
-through the switching vector field from there; the path ends with a straight final approach
-along the approach axis into N3 (the thesis' "final docking stage"), starting at the stage-2
-field minimum or ``final_approach_length`` before N3, whichever is farther out.
+through the switching vector field from there. The ``tuned`` profile ends the path with a
+straight final approach along the approach axis into N3 (the thesis' "final docking stage"),
+starting at the stage-2 field minimum or ``final_approach_length`` before N3, whichever is
+farther out, and rounds it to the vehicle's turning radius (smoothing.py). The ``thesis``
+profile hands over to the vector field at the first |q - N3| <= 2D and ends the path where
+Algorithm 1 ends, within epsilon of the stage-2 minimum (eq. 4.13): the dock it arrives at.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -41,11 +45,15 @@ def _turn_angles(points: np.ndarray) -> np.ndarray:
 class DockingPlan:
     waypoints: np.ndarray  # (n, 3), start first, dock last
     docking: np.ndarray  # (n,) bool: waypoint belongs to the docking-preparation part
-    final_approach_index: int  # first waypoint of the straight run into the dock
+    final_approach_index: int  # first waypoint of the straight run into the dock (thesis: see ``dock``)
     homing_path: np.ndarray  # raw virtual-vehicle tracks, for plots
     docking_path: np.ndarray
     status: PlanStatus
     message: str
+    # arrival is the crossing of the plane through ``dock`` normal to the approach axis ``axis``
+    # (from behind, on the path from final_approach_index on): N3, or under the thesis profile the path's end
+    dock: np.ndarray
+    axis: np.ndarray
 
 
 class _Refused(Exception):
@@ -71,30 +79,62 @@ def plan_docking_path(
     """
     geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
     q0 = np.asarray(start, dtype=float)
+    dock, axis = geometry.dock, geometry.axis
     try:
         _refuse_blocked_points(q0, geometry, obstacles)
         homing = _homing_leg(q0, geometry, params, obstacles)
-        approach_start = _final_approach_start(geometry, params)
-        prep = _docking_leg(homing, approach_start, geometry, params)
-        spacing = params.waypoint_spacing
-        # each leg resampled on its own keeps the gate and the start of the final approach as
-        # waypoints; the last virtual-vehicle point is replaced by the exact approach start
-        homing_waypoints = resample(homing, spacing)
-        prep_waypoints = resample(np.vstack([prep[:1], prep[1:-1], approach_start]), spacing)
-        final_waypoints = resample(np.array([approach_start, geometry.dock]), spacing)
-        planned = np.vstack([homing_waypoints, prep_waypoints[1:], final_waypoints[1:]])
-        gate_index = len(homing_waypoints) - 1
-        final_index = gate_index + len(prep_waypoints) - 1
-        _check_alignment(planned, gate_index, final_index, prep[-1] - approach_start, geometry, params,
-                         homing, prep)
-        waypoints, final_index = _flyable(planned, final_index, params, homing, prep)
-        _check_clearance(waypoints, final_index, geometry, params, obstacles, homing, prep)
+        if params.profile == "thesis":
+            waypoints, prep = _thesis_path(homing, geometry, params)
+            dock = waypoints[-1]
+            # arrival counts on the last stretch of the path behind the plane through its end
+            ahead = np.flatnonzero((waypoints[:-1] - dock) @ axis >= 0.0)
+            final_index = int(ahead[-1]) + 1 if len(ahead) else 0
+            # N3 is passed by, unless the path ends at it (a dock weight that makes N3 the minimum)
+            n3_checked = len(waypoints) if math.dist(dock, geometry.dock) > params.node_clearance else 0
+        else:
+            waypoints, final_index, prep = _tuned_path(homing, geometry, params)
+            n3_checked = final_index + 1  # N3 only up to the final approach, which ends there
+        _check_clearance(waypoints, n3_checked, geometry, params, obstacles, homing, prep)
     except _Refused as refusal:
         return DockingPlan(q0[None].copy(), np.zeros(1, bool), 0, refusal.homing, refusal.docking,
-                           refusal.status, refusal.message)
+                           refusal.status, refusal.message, geometry.dock, geometry.axis)
     docking = np.linalg.norm(waypoints - geometry.dock, axis=1) <= geometry.region_radius + 1e-6
     return DockingPlan(waypoints, docking, final_index, homing, prep, PlanStatus.OK,
-                       f"{len(waypoints)} waypoints, {arc_lengths(waypoints)[-1]:.0f} m to the dock")
+                       f"{len(waypoints)} waypoints, {arc_lengths(waypoints)[-1]:.0f} m to the dock", dock, axis)
+
+
+def _tuned_path(homing: np.ndarray, geometry: DockingGeometry,
+                params: GuidanceParams) -> tuple[np.ndarray, int, np.ndarray]:
+    """Docking preparation up to the final approach, the straight run into N3, rounded to the
+    turning radius; returns the waypoints, the index where the run-in begins and the raw prep track."""
+    approach_start = _final_approach_start(geometry, params)
+    prep = _docking_leg(homing, approach_start, geometry, params)
+    spacing = params.waypoint_spacing
+    # each leg resampled on its own keeps the gate and the start of the final approach as
+    # waypoints; the last virtual-vehicle point is replaced by the exact approach start
+    homing_waypoints = resample(homing, spacing)
+    prep_waypoints = resample(np.vstack([prep[:1], prep[1:-1], approach_start]), spacing)
+    final_waypoints = resample(np.array([approach_start, geometry.dock]), spacing)
+    planned = np.vstack([homing_waypoints, prep_waypoints[1:], final_waypoints[1:]])
+    gate_index = len(homing_waypoints) - 1
+    final_index = gate_index + len(prep_waypoints) - 1
+    _check_alignment(planned, gate_index, final_index, prep[-1] - approach_start, geometry, params, homing, prep)
+    waypoints, final_index = _flyable(planned, final_index, params, homing, prep)
+    return waypoints, final_index, prep
+
+
+def _thesis_path(homing: np.ndarray, geometry: DockingGeometry,
+                 params: GuidanceParams) -> tuple[np.ndarray, np.ndarray]:
+    """Algorithm 1 from the end of homing until it is within epsilon of the stage-2 minimum
+    (eq. 4.13), with no run-in and no smoothing; returns the waypoints and the raw prep track."""
+    prep = _vector_field_leg(homing, geometry, params, switch_in_valley=True)
+    homing_waypoints = resample(homing, params.waypoint_spacing)
+    waypoints = np.vstack([homing_waypoints, resample(prep, params.waypoint_spacing)[1:]])
+    if len(waypoints) < 2:
+        raise _Refused(PlanStatus.MISALIGNED, f"the start {format_point(homing[0])} is the end of the "
+                                              "vector-field path: nothing to follow", homing, prep)
+    _check_alignment(waypoints, len(homing_waypoints) - 1, len(waypoints) - 2, None, geometry, params, homing, prep)
+    return waypoints, prep
 
 
 def _refuse_blocked_points(q0: np.ndarray, geometry: DockingGeometry, obstacles: Sequence[Obstacle]) -> None:
@@ -117,12 +157,17 @@ def _homing_leg(q0: np.ndarray, geometry: DockingGeometry, params: GuidanceParam
         return q0[None].copy()
     pf = PotentialField(tuple(geometry.entry_gate), tuple(obstacles), params.attraction_gain,
                         params.attraction_exponent, params.repulsion_gain, params.influence_distance)
-    # homing runs to the minimum of its potential, the gate (section 4.6.1), so the vector
+    # tuned: homing runs to the minimum of its potential, the gate (section 4.6.1), so the vector
     # field always starts on the approach axis; docs/guidance.md says why not at |q| = 2D
     homing = descend(pf, q0, params.planning_step, max_steps=params.max_planning_steps)
     if not homing.ok:
         raise _Refused(homing.status, f"homing: {homing.message}", homing.points)
-    return midpoints(homing.points)
+    points = midpoints(homing.points)
+    if params.profile == "thesis":
+        # section 4.6: docking preparation takes over at the first |q - N3| <= 2D
+        inside = np.flatnonzero(np.linalg.norm(points - geometry.dock, axis=1) <= geometry.region_radius + 1e-6)
+        points = points[: inside[0] + 1] if len(inside) else points
+    return points
 
 
 def _final_approach_start(geometry: DockingGeometry, params: GuidanceParams) -> np.ndarray:
@@ -144,28 +189,38 @@ def _docking_leg(homing: np.ndarray, approach_start: np.ndarray, geometry: Docki
         was_behind, behind = behind, float((q - dock) @ axis) < plane
         return was_behind and not behind
 
+    return _vector_field_leg(homing, geometry, params, stop_when=crossed_into_final_approach)
+
+
+def _vector_field_leg(homing: np.ndarray, geometry: DockingGeometry, params: GuidanceParams,
+                      **options: Any) -> np.ndarray:
+    """The virtual vehicle's track through the switching vector field from the end of homing;
+    ``options`` go to ``generate_path``."""
     vf = SwitchingVectorField(geometry.nodes, params.weights_stage1, params.weights_stage2,
                               params.switch_start, params.switch_length)
     prep = generate_path(vf, homing[-1], params.planning_step, params.field_epsilon,
-                         max_steps=params.max_planning_steps, stop_when=crossed_into_final_approach)
+                         max_steps=params.max_planning_steps, **options)
     if not prep.ok:
         raise _Refused(prep.status, f"docking preparation: {prep.message}", homing, prep.points)
     return prep.points
 
 
-def _check_alignment(waypoints: np.ndarray, gate_index: int, final_index: int, junction_offset: np.ndarray,
+def _check_alignment(waypoints: np.ndarray, gate_index: int, final_index: int, junction_offset: np.ndarray | None,
                      geometry: DockingGeometry, params: GuidanceParams, homing: np.ndarray, prep: np.ndarray) -> None:
-    """Refuse a docking-preparation path that reverses or meets the final approach off the axis."""
-    lateral = float(np.linalg.norm(junction_offset - (junction_offset @ geometry.axis) * geometry.axis))
+    """Refuse a docking-preparation path that reverses or meets the final approach off the axis
+    (``junction_offset`` None: a path without a final approach, checked for reversal only)."""
+    offset = np.zeros(3) if junction_offset is None else junction_offset
+    lateral = float(np.linalg.norm(offset - (offset @ geometry.axis) * geometry.axis))
     # a start on the final approach itself leaves no interior waypoint to turn at
     turns = np.concatenate(([0.0], _turn_angles(waypoints[gate_index : final_index + 2])))
     worst = int(np.argmax(turns))
+    junction = "" if junction_offset is None else f" and meets the final approach {lateral:.2f} m off the axis"
     if lateral > max(params.field_epsilon, params.planning_step) or turns[worst] > _MAX_TURN \
-            or turns[-1] > _MAX_JUNCTION_TURN:
+            or (junction_offset is not None and turns[-1] > _MAX_JUNCTION_TURN):
         raise _Refused(PlanStatus.MISALIGNED,
                        f"docking preparation cannot bring the vehicle onto the approach axis: it turns "
-                       f"{math.degrees(turns[worst]):.0f} deg at {format_point(waypoints[gate_index + worst])} "
-                       f"and meets the final approach {lateral:.2f} m off the axis; start farther than "
+                       f"{math.degrees(turns[worst]):.0f} deg at {format_point(waypoints[gate_index + worst])}"
+                       f"{junction}; start farther than "
                        f"2D = {geometry.region_radius:.1f} m from the dock or inside the region behind the "
                        "sensor nodes",
                        homing, prep)
@@ -186,10 +241,11 @@ def _flyable(planned: np.ndarray, final_index: int, params: GuidanceParams, homi
     return np.vstack([approach, final[1:]]), len(approach) - 1
 
 
-def _check_clearance(waypoints: np.ndarray, final_index: int, geometry: DockingGeometry,
+def _check_clearance(waypoints: np.ndarray, n3_checked: int, geometry: DockingGeometry,
                      params: GuidanceParams, obstacles: Sequence[Obstacle], homing: np.ndarray,
                      prep: np.ndarray) -> None:
-    """Refuse a path through an obstacle (the vector field ignores them) or too close to a node."""
+    """Refuse a path through an obstacle (the vector field ignores them) or too close to a node
+    (N3: its first ``n3_checked`` waypoints)."""
     centers = np.array([o.center for o in obstacles], dtype=float).reshape(-1, 3)
     hit = first_intrusion(waypoints, centers, np.array([o.radius for o in obstacles], dtype=float))
     if hit is not None:
@@ -199,8 +255,7 @@ def _check_clearance(waypoints: np.ndarray, final_index: int, geometry: DockingG
                        f"dock unreachable: the {leg} crosses obstacle {hit[1]} at {format_point(hit[2])}", homing, prep)
     if params.node_clearance <= 0.0:
         return
-    # N3 only up to the final approach, which ends there
-    for node, points in ((0, waypoints), (1, waypoints), (2, waypoints[: final_index + 1])):
+    for node, points in ((0, waypoints), (1, waypoints), (2, waypoints[:n3_checked])):
         hit = first_intrusion(points, geometry.nodes[node : node + 1], np.array([params.node_clearance]))
         if hit is not None:
             raise _Refused(PlanStatus.COLLISION, f"the path passes within {params.node_clearance:g} m of node "

@@ -75,9 +75,20 @@ def _plot_obstacles(ax: plt.Axes, obstacles: tuple[Obstacle, ...]) -> None:
         ax.add_patch(plt.Circle((obstacle.center[1], obstacle.center[0]), obstacle.radius, color="0.35", zorder=3))
 
 
-def _save(fig: plt.Figure, outdir: Path, name: str) -> Path:
+def _save(fig: plt.Figure, outdir: Path, name: str, margins: tuple[float, float, float, float] | None = None,
+          row_gap: float = 0.0) -> Path:
+    """Write the figure as a PNG; ``margins`` (left, right, top, bottom) and ``row_gap`` in inches place
+    its panels where fig.tight_layout() (the default) would have to lay out every text once more to find."""
     path = outdir / name
-    fig.tight_layout()
+    if margins is None:
+        fig.tight_layout()
+    else:
+        width, height = fig.get_size_inches()
+        left, right, top, bottom = margins
+        rows = fig.axes[0].get_subplotspec().get_gridspec().nrows
+        panel = (height - top - bottom - row_gap * (rows - 1)) / rows
+        fig.subplots_adjust(left=left / width, right=1.0 - right / width, top=1.0 - top / height,
+                            bottom=bottom / height, hspace=row_gap / panel)
     fig.savefig(path, dpi=_DPI)
     plt.close(fig)
     return path

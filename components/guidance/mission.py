@@ -104,6 +104,8 @@ class Guidance:
         else:
             planned = plan_docking_path(start, p, self.obstacles)
             self.plan_result, self.status, self.message = planned, planned.status, planned.message
+            self._dock = tuple(float(v) for v in planned.dock)
+            self._axis = tuple(float(v) for v in planned.axis)
             waypoints, docking, final_index = planned.waypoints, planned.docking, planned.final_approach_index
         self._segment = 0
         self._phase = Phase.HOMING
@@ -114,11 +116,12 @@ class Guidance:
             self.path = None
             self._phase = Phase.FAILED
             return self.status
-        self.path = WaypointPath(waypoints, p.transition_distance, p.acceptance_radius)
+        self.path = WaypointPath(waypoints, p.transition_distance, p.acceptance_radius, ramp=p.profile == "tuned")
         self._docking = [bool(v) for v in docking]
         self._final_index = int(final_index)
-        last = self.path.segments[-1]
-        self._axis = (last.tx, last.ty, last.tz)
+        if explicit:
+            last = self.path.segments[-1]
+            self._axis = (last.tx, last.ty, last.tz)
         return self.status
 
     def _load(self, start: np.ndarray, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:

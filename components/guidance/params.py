@@ -15,10 +15,18 @@ from .obstacles import load_json, parse_obstacles, parse_point
 Point = tuple[float, float, float]
 
 SPEED_PROFILES = ("constant", "converging")
+PROFILES = ("tuned", "thesis")
+# values the thesis profile gives a parameter left at its tuned default (docs/guidance.md, "Profiles")
+THESIS_PRESET = {
+    "integral_gain": 0.0,  # plain LOS, eq. (5.16)
+    "switch_start": 0.0,  # Delta_0, counted from the stage-1 valley centre: switch on arrival there (section 4.7)
+}
 
 
 @dataclass(frozen=True)
 class GuidanceParams:
+    # "tuned": our path and LOS; "thesis": chapters 4-5 as printed (docs/guidance.md, "Profiles")
+    profile: str = "tuned"
     # sensor nodes N1, N2 and the dock N3 (sections 4.6-4.7)
     node1: Point = (-250.0, -80.0, 20.0)
     node2: Point = (-250.0, 80.0, 20.0)
@@ -45,8 +53,8 @@ class GuidanceParams:
     planning_step: float = 1.0  # m per iteration
     max_planning_steps: int = 20_000
     waypoint_spacing: float = 5.0  # m
-    final_approach_length: float = 40.0  # m, minimum straight run into the dock
-    turn_radius: float = 40.0  # m, tightest turn of the flown path (smoothing.py); the AUV turns at ~30 m
+    final_approach_length: float = 40.0  # m, minimum straight run into the dock (tuned profile only)
+    turn_radius: float = 40.0  # m, tightest turn of the flown path (smoothing.py, tuned only); the AUV turns at ~30 m
     node_clearance: float = 10.0  # m, closest allowed pass of the path to N1, N2 (and N3 before the final approach)
 
     # line of sight and waypoint guidance, eqs. (5.10)-(5.19)
@@ -69,6 +77,12 @@ class GuidanceParams:
     slowdown_length: float = 150.0  # m of remaining path over which the speed converges
 
     def __post_init__(self) -> None:
+        if self.profile not in PROFILES:
+            raise ValueError(f"profile must be one of {', '.join(PROFILES)}, got {self.profile!r}")
+        if self.profile == "thesis":
+            for name, value in THESIS_PRESET.items():
+                if getattr(self, name) == _TUNED[name]:
+                    object.__setattr__(self, name, value)
         for name in ("node1", "node2", "node3", "weights_stage1", "weights_stage2"):
             object.__setattr__(self, name, parse_point(list(getattr(self, name)), name))
         for name in ("weights_stage1", "weights_stage2"):
@@ -108,6 +122,9 @@ class GuidanceParams:
         DockingGeometry.from_nodes(self.node1, self.node2, self.node3)
         parse_obstacles(self.obstacles_json, "obstacles_json")
         parse_waypoints(self.waypoints_json)
+
+
+_TUNED = {name: GuidanceParams.__dataclass_fields__[name].default for name in THESIS_PRESET}
 
 
 def parse_waypoints(text: str, key: str = "waypoints_json") -> tuple[Point, ...]:

@@ -146,13 +146,16 @@ def generate_path(
     epsilon: float,
     max_steps: int = 10_000,
     stop_when: Callable[[np.ndarray], bool] | None = None,
+    switch_in_valley: bool = False,
 ) -> PlanResult:
     """Algorithm 1: step the virtual vehicle ``step`` m along Q until it is within epsilon of q_min.
 
     q_min is the stage-2 minimum (eq. 4.13), so the run ends only once Lambda = 1. The vehicle
     never steps past the current minimum: a fixed step across it would zig-zag, so the last
     step is shortened and the vehicle rests there, following the minimum as the switching
-    weights move it on. ``stop_when(q)`` ends the run early with OK.
+    weights move it on. ``stop_when(q)`` ends the run early with OK. Delta counts from the start,
+    or with ``switch_in_valley`` from the first step within epsilon of the stage-1 minimum:
+    section 4.7 applies the second set "once the vehicle is aligned at the centre of the valley".
     """
     if not step > 0.0:
         raise ValueError(f"step must be > 0, got {step!r}")
@@ -166,6 +169,7 @@ def generate_path(
 
     monitor = ProgressMonitor(tolerance=1e-9 * step)
     delta = 0.0
+    counting = not switch_in_valley
     for _ in range(max_steps):
         target = vf.minimum(delta)
         distance = float(np.linalg.norm(q - target))
@@ -173,7 +177,9 @@ def generate_path(
             return result(PlanStatus.OK, f"within {epsilon:g} m of the field minimum after {len(points) - 1} steps")
         if stop_when is not None and stop_when(q):
             return result(PlanStatus.OK, f"stop condition met after {len(points) - 1} steps")
-        delta += step
+        counting = counting or distance <= epsilon
+        if counting:
+            delta += step
         if distance <= epsilon:
             # resting in the valley while the weights switch is progress, not a stall
             monitor.reset()

@@ -5,7 +5,10 @@ incoming leg (i-1 -> i) and the outgoing leg (i -> i+1): the bisector, with the 
 difference wrapped by ssa so that legs at 179 deg and -179 deg give 180 deg, not 0. Inside a
 transition zone of ``transition_distance`` on either side of the waypoint, the reference
 angle of the path ramps linearly from the leg angle to that bisector and on to the next
-leg angle, so the LOS command has no step at a waypoint.
+leg angle, so the LOS command has no step at a waypoint. The ramp is ours: the thesis prints
+only the orientation at the waypoint. Without it (``ramp=False``, the thesis profile) the
+reference holds the printed bisector throughout the zone and steps at its edges; with the zone
+half a segment long or more, that is the orientation of the nearest waypoint.
 """
 
 from __future__ import annotations
@@ -26,12 +29,13 @@ class WaypointPath:
     """Segments between consecutive waypoints, with the data the per-step guidance needs."""
 
     def __init__(self, waypoints: Sequence[Sequence[float]], transition_distance: float,
-                 acceptance_radius: float) -> None:
+                 acceptance_radius: float, ramp: bool = True) -> None:
         if len(waypoints) < 2:
             raise ValueError("a waypoint path needs at least 2 waypoints")
         self.waypoints = [tuple(float(v) for v in w) for w in waypoints]
         self.segments: list[Segment] = [make_segment(a, b) for a, b in zip(self.waypoints, self.waypoints[1:])]
         self.acceptance_radius = acceptance_radius
+        self.ramp = ramp
         count = len(self.segments)
         # half the turn at the start waypoint of each segment; the first one has none
         segs = self.segments
@@ -80,9 +84,9 @@ class WaypointPath:
         zone = self._zone[k]
         psi, theta = seg.psi, seg.theta
         if along < zone and k > 0:
-            w = (zone - max(along, 0.0)) / zone
+            w = (zone - max(along, 0.0)) / zone if self.ramp else 1.0
             return ssa(psi - self._half_turn_psi[k] * w), theta - self._half_turn_theta[k] * w
         if along > seg.length - zone and k + 1 < len(self.segments):
-            w = (min(along, seg.length) - (seg.length - zone)) / zone
+            w = (min(along, seg.length) - (seg.length - zone)) / zone if self.ramp else 1.0
             return ssa(psi + self._half_turn_psi[k + 1] * w), theta + self._half_turn_theta[k + 1] * w
         return psi, theta

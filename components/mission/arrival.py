@@ -4,18 +4,19 @@ The thesis gives its errors "between the AUV and the dock ... during the
 docking preparation stage" and does not say at which instant. Ours:
 
 * the **lateral and vertical miss, heading and pitch errors** where the vehicle
-  crosses the docking plane (through the dock N3, normal to the dock's
-  approach axis), interpolated linearly between the two communication points
-  that bracket it: where a dock's entrance would catch the vehicle. A fixed
-  time or the last sample would mix in the travel of one step (6.5 cm at
-  1.3 m/s and 0.05 s);
-* the **along-track error**: how far past N3 along the axis the vehicle is at
-  the last logged sample, where the run stopped (the guidance's ``done``, the
-  first communication point past the plane). It is what an interpolation to
-  the plane removes, so it is measured where the run ends;
+  crosses the docking plane (through the dock, normal to the dock's approach
+  axis; the dock is N3, or under the thesis profile the end of the path:
+  ``docking_target`` in figures.py), interpolated linearly between the two
+  communication points that bracket it: where a dock's entrance would catch
+  the vehicle. A fixed time or the last sample would mix in the travel of
+  one step (6.5 cm at 1.3 m/s and 0.05 s);
+* the **along-track error**: how far past the dock along the axis the vehicle
+  is at the last logged sample, where the run stopped (the guidance's
+  ``done``, the first communication point past the plane). It is what an
+  interpolation to the plane removes, so it is measured where the run ends;
 * the same miss and angles at **upstream planes**, parallel to the docking
-  plane ``before`` m ahead of it, from the dock's axis (its line through N3):
-  what the docking error would be if the dock stood there;
+  plane ``before`` m ahead of it, from the dock's axis (its line through the
+  dock): what the docking error would be if the dock stood there;
 * the **RMS track error** over the docking-preparation stage: the RMS of the
   guidance's own distance from its predefined path, hypot(cross-track,
   vertical-track), over the samples it reports in that phase.

@@ -18,7 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from ..guidance.docking import plan_docking_path  # noqa: E402
+from ..guidance.docking import DockingPlan, plan_docking_path  # noqa: E402
 from ..guidance.figures import _chart, _plot_nodes, _plot_obstacles, _save  # noqa: E402
 from ..guidance.geometry import DockingGeometry  # noqa: E402
 from ..guidance.obstacles import parse_obstacles  # noqa: E402
@@ -35,24 +35,40 @@ def planned_path(params: GuidanceParams, start: tuple[float, float, float]) -> n
     return plan_docking_path(start, params, parse_obstacles(params.obstacles_json)).waypoints
 
 
+_POINTS_PER_BLOCK = 256  # points against every segment at once: a block's arrays stay in the CPU's cache
+
+
 def path_deviation(points: np.ndarray, path: np.ndarray) -> np.ndarray:
     """For each point (n, 3), its offset (x, y, z) from the nearest point of the polyline path."""
     a, b = path[:-1], path[1:]
     ab = b - a
     length2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
-    w = np.clip(((points[:, None, :] - a[None]) * ab[None]).sum(axis=2) / length2, 0.0, 1.0)
-    nearest = a[None] + w[..., None] * ab[None]
-    offsets = points[:, None, :] - nearest
-    best = np.argmin((offsets * offsets).sum(axis=2), axis=1)
-    return offsets[np.arange(len(points)), best]
+    deviation = np.empty_like(points, dtype=float)
+    for start in range(0, len(points), _POINTS_PER_BLOCK):
+        block = points[start:start + _POINTS_PER_BLOCK]
+        w = np.clip(((block[:, None, :] - a[None]) * ab[None]).sum(axis=2) / length2, 0.0, 1.0)
+        offsets = block[:, None, :] - (a[None] + w[..., None] * ab[None])
+        best = np.argmin((offsets * offsets).sum(axis=2), axis=1)
+        deviation[start:start + len(block)] = offsets[np.arange(len(block)), best]
+    return deviation
 
 
-def arrival_of(data: pd.DataFrame, geometry: DockingGeometry, plant: str = "plant",
+def docking_target(params: GuidanceParams, start: tuple[float, float, float]) -> DockingGeometry | DockingPlan:
+    """Where the guidance docks (``.dock``, ``.axis``): N3 on the approach axis, or under the thesis
+    profile the end of the path it plans from ``start`` (docs/guidance.md, "Profiles")."""
+    geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
+    if params.profile == "tuned" or parse_waypoints(params.waypoints_json):
+        return geometry
+    return plan_docking_path(start, params, parse_obstacles(params.obstacles_json))
+
+
+def arrival_of(data: pd.DataFrame, target: DockingGeometry | DockingPlan, plant: str = "plant",
                before: float = 0.0) -> Arrival | None:
-    """The errors at the docking plane of a run's results, or at the plane ``before`` m short of it."""
+    """The errors of a run's results at the docking plane, through ``target.dock`` normal to
+    ``target.axis``, or at the plane ``before`` m short of it."""
     return docking_plane_crossing(*(data[f"{plant}.{v}"].to_numpy() if v != "time" else data["time"].to_numpy()
                                     for v in ("time", "x", "y", "z", "psi", "theta", "u")),
-                                  tuple(geometry.dock), tuple(geometry.axis), before)
+                                  tuple(target.dock), tuple(target.axis), before)
 
 
 def draw_docking(data: pd.DataFrame, params: GuidanceParams, out_dir: Path, plant: str = "plant",
@@ -62,7 +78,7 @@ def draw_docking(data: pd.DataFrame, params: GuidanceParams, out_dir: Path, plan
     geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
     track = data[[f"{plant}.x", f"{plant}.y", f"{plant}.z"]].to_numpy()
     path = planned_path(params, tuple(track[0]))
-    arrival = arrival_of(data, geometry, plant)
+    arrival = arrival_of(data, docking_target(params, tuple(track[0])), plant)
     summary = title or _arrival_text(arrival)
     phase = data.get(f"{guidance}.phase")
     # after arrival the guidance holds the dock's attitude with u_d = 0: not a tracking error
@@ -106,7 +122,7 @@ def _top_view(track: np.ndarray, path: np.ndarray, params: GuidanceParams, geome
     ax.set_xlim(*east)
     ax.set_ylim(*north)
     ax.legend(loc="best", fontsize=8)
-    return _save(fig, out_dir, "docking_path.png")
+    return _save(fig, out_dir, "docking_path.png", margins=(0.9, 0.2, 0.55, 0.6))
 
 
 def _three_d(track: np.ndarray, path: np.ndarray, geometry: DockingGeometry, out_dir: Path, summary: str) -> Path:
@@ -125,7 +141,7 @@ def _three_d(track: np.ndarray, path: np.ndarray, geometry: DockingGeometry, out
     ax.invert_zaxis()
     ax.set_title(f"3-D path following (cf. thesis figs. 5.7, 5.10)\n{summary}", fontsize=9)
     ax.legend(fontsize=8)
-    return _save(fig, out_dir, "docking_path_3d.png")
+    return _save(fig, out_dir, "docking_path_3d.png", margins=(0.3, 0.3, 0.5, 0.3))
 
 
 def _attitude_speed_errors(data: pd.DataFrame, plant: str, guidance: str, out_dir: Path, summary: str) -> Path:
@@ -162,4 +178,4 @@ def _panels(t: pd.Series, series: tuple, phase: pd.Series | None, out_dir: Path,
                 ax.axvspan(docking.iloc[0], t.iloc[-1], color="tab:green", alpha=0.08)
     axes[0].set_title(title + ("\n(shaded: docking preparation)" if phase is not None else ""), fontsize=9)
     axes[-1].set_xlabel("time [s]")
-    return _save(fig, out_dir, name)
+    return _save(fig, out_dir, name, margins=(0.9, 0.2, 0.75, 0.55), row_gap=0.15)

@@ -26,6 +26,7 @@ _VECTORS = {"node1": "m", "node2": "m", "node3": "m", "weights_stage1": "1", "we
 _AXES = {"m": ("x", "y", "z"), "1": ("1", "2", "3")}
 # scalar parameters: name -> (unit, description); units None for Integer/String
 _SCALARS = {
+    "profile": (None, "tuned (default): our path and LOS; thesis: chapters 4-5 as printed (docs/guidance.md)"),
     "obstacles_json": (None, 'obstacles: [{"center": [x, y, z], "radius": r}, ...] in m, NED'),
     "waypoints_json": (None, "[[x, y, z], ...] to follow a given path (last point = dock); empty: plan one"),
     "switch_start": ("m", "Delta_0 of eq. 4.15: virtual-vehicle travel before the weights switch"),

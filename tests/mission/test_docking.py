@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from auv_cosim.components.guidance.geometry import DockingGeometry
-from auv_cosim.components.mission.figures import arrival_of
+from auv_cosim.components.mission.figures import arrival_of, docking_target
 from auv_cosim.components.slaves.guidance import guidance_parameters
 from auv_cosim.orchestrator import load_wiring, run, with_overrides
 from tests.support import ROOT, run_cli, with_fmus
@@ -40,6 +40,33 @@ def test_the_example_mission_homes_around_the_obstacles_and_docks(built_fmus, tm
     for obstacle in obstacles:
         clearance = ((track - obstacle["center"]) ** 2).sum(axis=1).min() ** 0.5 - obstacle["radius"]
         assert clearance > 5.0  # the vehicle, not only the path, keeps clear
+
+
+def test_the_thesis_profile_docks_at_the_end_of_its_path(built_fmus, tmp_path):
+    """guidance.profile = thesis: the path ends at the vector field's stage-2 minimum, 182 m short of
+    N3, and the run stops where the vehicle crosses the plane through that end (docs/guidance.md)."""
+    result, data, _ = dock(built_fmus, tmp_path, ["guidance.profile=thesis"])
+    assert result.status == "stopped" and "guidance.done became true" in result.message
+    assert data["guidance.phase"].iloc[-1] == 2 and not data["guidance.failed"].any()
+    start = tuple(data[f"plant.{v}"].iloc[0] for v in "xyz")
+    target = docking_target(guidance_parameters({"profile": "thesis", "obstacles_json": load_wiring(
+        ROOT / "examples" / "docking.toml").components["guidance"].parameters["obstacles_json"]}), start)
+    assert math.dist(target.dock, GEOMETRY.dock) == pytest.approx(182.0, abs=1.5)
+    arrival = arrival_of(data, target)
+    assert arrival is not None and result.end_time - arrival.time <= 0.05  # stopped at that plane
+    # homing brings the vehicle to the gate on the axis, and from there the field runs along it
+    assert abs(arrival.lateral) < LATERAL and abs(arrival.vertical) < VERTICAL and abs(arrival.dpsi) < ANGLE
+
+
+def test_the_thesis_profile_ends_an_off_axis_start_at_its_path_end(built_fmus, tmp_path):
+    """Test 1 of the matrix: the run still stops at the end plane, whatever the miss there
+    (docs/guidance.md measures 11 m and 52 deg: the thesis path does not dock from off the axis)."""
+    start = ["plant.x0=-460.45", "plant.y0=-167.59", "plant.z0=10", "plant.psi0=0", "guidance.obstacles_json=[]"]
+    result, data, _ = dock(built_fmus, tmp_path, [*start, "guidance.profile=thesis"])
+    assert result.status == "stopped" and data["guidance.phase"].iloc[-1] == 2
+    target = docking_target(guidance_parameters({"profile": "thesis"}), (-460.45, -167.59, 10.0))
+    arrival = arrival_of(data, target)
+    assert arrival is not None and result.end_time - arrival.time <= 0.05
 
 
 def test_another_control_law_still_docks(built_fmus, tmp_path):
@@ -99,7 +126,7 @@ def test_a_failed_mission_exits_1_with_one_line_and_a_valid_csv(built_fmus, tmp_
 
 
 def _matrix_starts() -> list[tuple[str, dict[str, float]]]:
-    """The nine starts of examples/campaigns/docking_matrix.toml (thesis Table 5.3's test matrix)."""
+    """The nine starts of examples/campaigns/docking_matrix.toml (our test matrix for thesis Table 5.3)."""
     import tomllib
 
     campaign = tomllib.loads((ROOT / "examples" / "campaigns" / "docking_matrix.toml").read_text())

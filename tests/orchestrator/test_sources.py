@@ -114,3 +114,29 @@ def test_the_currents_example_drives_the_plant_with_the_measured_profile(built_f
     assert data.loc[60.0, "current.current_east"] == pytest.approx(0.1)  # halfway between 0 (0 s) and 0.2 (120 s)
     assert data.loc[180.0, "current.current_north"] == pytest.approx(0.075)
     assert result.status == "completed"
+
+
+def test_each_connection_of_a_run_into_one_input_buffer_keeps_its_own_gain_and_offset(built_fmus, tmp_path):
+    """The plant's three Real inputs from one source, in consecutive slots: the master copies a run of
+    plain connections at once and applies a gain or offset to its own connection only."""
+    path = write_wiring(tmp_path / "w.toml", f"""
+        connections = [
+          {{ from = "sig.a", to = "plant.delta_r", gain = 2.0 }},
+          {{ from = "sig.b", to = "plant.delta_s" }},
+          {{ from = "sig.c", to = "plant.n", gain = 0.5, offset = 100.0 }},
+        ]
+        [experiment]
+        stop = 0.2
+        step = 0.1
+        [components.plant]
+        fmu = "{built_fmus / 'AuvPlant.fmu'}"
+        [sources.sig]
+        constant = {{ a = 0.125, b = -0.0625, c = 800.0 }}
+        [output]
+        log = ["plant.delta_r", "plant.delta_s", "plant.n", "sig.*"]
+        plots = false
+        """)
+    _, data = run_of(path, tmp_path)
+    assert data["plant.delta_r"].tolist() == [0.25] * 3
+    assert data["plant.delta_s"].tolist() == [-0.0625] * 3
+    assert data["plant.n"].tolist() == [500.0] * 3

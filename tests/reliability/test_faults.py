@@ -247,9 +247,10 @@ def test_the_csv_holds_every_row_whatever_the_flush_moment(tmp_path, flush_secon
 
     observer = CsvObserver(tmp_path / "results.csv", flush_seconds=flush_seconds)
     observer.start(["a.y"])
-    for k in range(5):
+    rows = 2 * CsvObserver.BLOCK + 5  # rows are formatted in blocks: two whole ones and a part
+    for k in range(rows):
         observer.observe(0.1 * k, [float(k)])
     observer.finish()  # also right after a flush
     assert (tmp_path / "results.csv").read_text().splitlines() == ["time,a.y"] + [
-        f"{float(f'{0.1 * k:.15g}')!r},{float(k)!r}" for k in range(5)]
-    assert observer.written_until == 0.4
+        f"{float(f'{0.1 * k:.15g}')!r},{float(k)!r}" for k in range(rows)]
+    assert observer.written_until == 0.1 * (rows - 1)

@@ -1,0 +1,118 @@
+"""The guidance profiles: ``tuned`` (ours, the default) and ``thesis`` (chapters 4-5 as printed)."""
+
+import functools
+import math
+
+import numpy as np
+import pytest
+
+from auv_cosim.components.guidance import Guidance, GuidanceParams
+from auv_cosim.components.guidance.docking import plan_docking_path
+from auv_cosim.components.guidance.geometry import DockingGeometry
+from auv_cosim.components.guidance.vector_field import field_minimum
+from auv_cosim.components.guidance.waypoints import WaypointPath, waypoint_angle
+from auv_cosim.components.mission.figures import path_deviation
+
+GEOMETRY = DockingGeometry.from_nodes(GuidanceParams().node1, GuidanceParams().node2, GuidanceParams().node3)
+STAGE1 = field_minimum(GEOMETRY.nodes, GuidanceParams().weights_stage1)
+STAGE2 = field_minimum(GEOMETRY.nodes, GuidanceParams().weights_stage2)
+OFF_AXIS = (-460.45, -167.59, 10.0)  # test 1 of examples/campaigns/docking_matrix.toml
+
+
+@functools.cache
+def plan(profile, start=OFF_AXIS):
+    return plan_docking_path(start, GuidanceParams(profile=profile))
+
+
+def test_an_unknown_profile_is_refused_naming_the_parameter_and_its_values():
+    with pytest.raises(ValueError) as error:
+        GuidanceParams(profile="literal")
+    assert str(error.value) == "profile must be one of tuned, thesis, got 'literal'"
+
+
+def test_the_thesis_preset_gives_plain_los_unless_the_gain_is_set():
+    assert GuidanceParams().integral_gain == 0.4 and GuidanceParams().switch_start == 200.0
+    thesis = GuidanceParams(profile="thesis")
+    assert thesis.integral_gain == 0.0 and thesis.switch_start == 0.0
+    assert GuidanceParams(profile="thesis", integral_gain=0.2).integral_gain == 0.2  # explicit values win
+
+
+def test_the_thesis_path_ends_at_the_stage_2_minimum_without_a_run_in():
+    """Algorithm 1 ends within epsilon of q_min (eq. 4.13); tuned adds the straight run into N3."""
+    tuned, thesis = plan("tuned"), plan("thesis")
+    assert np.allclose(tuned.waypoints[-1], GEOMETRY.dock) and np.allclose(tuned.dock, GEOMETRY.dock)
+    run_in = tuned.waypoints[tuned.final_approach_index:]
+    assert np.linalg.norm(run_in[-1] - run_in[0]) > 80.0 and np.abs(run_in[:, 1:] - GEOMETRY.dock[1:]).max() < 1e-9
+    assert np.linalg.norm(thesis.waypoints[-1] - STAGE2) <= GuidanceParams().field_epsilon
+    assert np.array_equal(thesis.dock, thesis.waypoints[-1]) and np.allclose(thesis.axis, GEOMETRY.axis)
+    # nothing of the thesis path lies between its end and N3
+    assert ((thesis.waypoints - thesis.dock) @ GEOMETRY.axis).max() == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_thesis_path_is_the_virtual_vehicle_track_without_smoothing():
+    tuned, thesis = plan("tuned"), plan("thesis")
+    raw = np.vstack([thesis.homing_path, thesis.docking_path])
+    assert np.abs(path_deviation(thesis.waypoints, raw)).max() < 1e-9
+    # the tuned path rounds the corner into the valley: metres off the virtual vehicle's track
+    assert np.linalg.norm(path_deviation(tuned.waypoints, np.vstack([tuned.homing_path, tuned.docking_path])),
+                          axis=1).max() > 1.0
+
+
+def test_the_thesis_weights_switch_once_the_path_is_in_the_stage_1_valley():
+    """Section 4.7: the second set applies "once the vehicle is aligned at the centre of the valley"."""
+    track = plan("thesis").docking_path
+    reached = np.flatnonzero(np.linalg.norm(track - STAGE1, axis=1) <= GuidanceParams().field_epsilon)
+    assert len(reached)
+    after = track[reached[0]:]
+    lateral = after - STAGE1 - np.outer((after - STAGE1) @ GEOMETRY.axis, GEOMETRY.axis)
+    assert np.linalg.norm(lateral, axis=1).max() <= GuidanceParams().field_epsilon  # then along the axis
+    tuned_track = plan("tuned").docking_path  # Delta_0 = 200 m of travel: it never gets there
+    assert np.linalg.norm(tuned_track - STAGE1, axis=1).min() > GuidanceParams().field_epsilon
+
+
+def test_thesis_homing_hands_over_at_the_first_point_inside_2d():
+    """Section 4.6: docking preparation when |q| <= 2D; tuned homing runs on to the gate H."""
+    start = (-300.0, -700.0, 20.0)  # beside the region: the line to H clips the 2D sphere
+    tuned, thesis = plan("tuned", start), plan("thesis", start)
+    assert np.allclose(tuned.homing_path[-1], GEOMETRY.entry_gate)
+    distances = np.linalg.norm(thesis.homing_path - GEOMETRY.dock, axis=1)
+    assert distances[-1] <= GEOMETRY.region_radius + 1e-6 < distances[-2]
+    assert np.linalg.norm(thesis.homing_path[-1] - GEOMETRY.entry_gate) > 10.0
+
+
+def test_the_thesis_waypoint_law_holds_the_printed_bisector_without_a_ramp():
+    """Eq. 5.18 gives the orientation at the waypoint; the ramp to it is ours."""
+    waypoints = [(0.0, 0.0, 0.0), (10.0, 0.0, 0.0), (20.0, 10.0, 0.0)]
+    bisector = waypoint_angle(0.0, math.pi / 4)
+    ramped, held = WaypointPath(waypoints, 2.5, 1.0), WaypointPath(waypoints, 2.5, 1.0, ramp=False)
+    for along in (7.6, 9.0, 10.0):
+        assert held.reference_angles(0, along)[0] == pytest.approx(bisector)
+    assert held.reference_angles(1, 1.0)[0] == pytest.approx(bisector)
+    assert ramped.reference_angles(0, 7.6)[0] == pytest.approx(0.04 * bisector)  # 0.1 m into the 2.5 m zone
+    assert ramped.reference_angles(0, 10.0)[0] == pytest.approx(bisector)
+    assert held.reference_angles(0, 5.0)[0] == ramped.reference_angles(0, 5.0)[0] == 0.0  # outside the zone
+
+
+def test_the_thesis_profile_steers_by_plain_los_without_integral_action():
+    """Off the path in steady state: plain LOS keeps its correction, integral LOS grows it."""
+    commands = {}
+    for profile in ("tuned", "thesis"):
+        guidance = Guidance(GuidanceParams(profile=profile))
+        guidance.plan(-490.0, 0.0, 20.0)  # on the axis: a straight path north
+        first = guidance.update(0.0, -480.0, 2.0, 20.0, 0.0, 0.0, 1.3)
+        for _ in range(200):
+            guidance.advance(0.05)
+        later = guidance.update(10.0, -480.0, 2.0, 20.0, 0.0, 0.0, 1.3)
+        commands[profile] = first.psi_d, later.psi_d
+    assert commands["thesis"][0] == commands["thesis"][1] == pytest.approx(math.atan(-2.0 / 10.0))
+    assert commands["tuned"][1] < commands["tuned"][0] - 0.01
+
+
+def test_the_thesis_guidance_arrives_at_the_end_of_its_path():
+    guidance = Guidance(GuidanceParams(profile="thesis"))
+    guidance.plan(-490.0, 0.0, 20.0)
+    end = guidance.plan_result.dock
+    before = guidance.update(0.0, end[0] - 0.05, 0.0, 20.0, 0.0, 0.0, 1.3)
+    after = guidance.update(0.05, end[0] + 0.015, 0.0, 20.0, 0.0, 0.0, 1.3)
+    assert not before.done and after.done and after.phase == 2 and after.u_d == 0.0
+    assert after.distance_to_dock == pytest.approx(0.015)

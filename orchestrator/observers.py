@@ -28,6 +28,17 @@ def grid_time(t: float) -> float:
     return float("%.15g" % t)
 
 
+def grid_text(t: float) -> str:
+    """repr(grid_time(t)) at the cost of one formatting instead of two. The 15 significant digits
+    of %.15g are those repr chooses for the double they give, since any decimal of at most 15
+    digits comes back from its double unchanged (DBL_DIG); the texts differ only where repr adds
+    ".0" to a whole number, and where one writes an exponent that the other does not."""
+    text = "%.15g" % t
+    if "e" in text or "n" in text:  # repr writes 1e15 to 1e16 without an exponent; inf and nan
+        return repr(float(text))
+    return text if "." in text else text + ".0"
+
+
 def csv_field(text: str) -> str:
     """A text as the csv module writes it by default (excel dialect: QUOTE_MINIMAL, doubled quotes)."""
     if "," in text or '"' in text or "\n" in text or "\r" in text:
@@ -86,9 +97,9 @@ class CsvObserver:
     def observe(self, t: float, row: list[Any]) -> None:
         if self._texts is None:
             self._texts = tuple(i for i, value in enumerate(row) if isinstance(value, str))
-            # one row's format: the time as on the step grid, then repr of the values (shortest
+            # one row's format: the time as on the step grid (grid_text), then repr of the values (shortest
             # round-trip floats, and ints) and %s of the quoted strings
-            self._row_format = ",".join(["%r", *("%s" if isinstance(v, str) else "%r" for v in row)]) + "\n"
+            self._row_format = ",".join(["%s", *("%s" if isinstance(v, str) else "%r" for v in row)]) + "\n"
             self._block_format = self._row_format * self.BLOCK
             self._width = 1 + len(row)
             self._block_size = self._width * self.BLOCK
@@ -112,7 +123,7 @@ class CsvObserver:
         del block[rows * width:]  # a row begun when a signal's handler finishes the run is not one
         times = block[::width]
         self._times += times
-        block[::width] = map(grid_time, times)
+        block[::width] = map(grid_text, times)
         text = self._block_format if rows == self.BLOCK else self._row_format * rows
         self._pending.append(text % tuple(block))
         block.clear()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import random
 
 import matplotlib
 
@@ -15,7 +16,7 @@ import pandas as pd  # noqa: E402
 from auv_cosim.orchestrator import load_wiring, run  # noqa: E402
 from auv_cosim.orchestrator.fmu_import import read_fmu  # noqa: E402
 from auv_cosim.orchestrator.metadata import display_unit  # noqa: E402
-from auv_cosim.orchestrator.observers import grid_time  # noqa: E402
+from auv_cosim.orchestrator.observers import grid_text, grid_time  # noqa: E402
 from auv_cosim.orchestrator.plots import draw_signal  # noqa: E402
 from tests.support import build_c_gain, write_wiring  # noqa: E402
 
@@ -77,3 +78,14 @@ def test_time_stamps_are_written_as_on_the_step_grid():
     assert repr(grid_time(0.0)) == "0.0"
     assert grid_time(712.4500000000001) == 712.45
     assert grid_time(1 / 3) == float("%.15g" % (1 / 3))  # no more digits than a double carries
+
+
+def test_the_csv_writes_a_time_as_repr_of_its_grid_time_in_one_formatting():
+    rng = random.Random(16)
+    steps = [0.05, 0.1, 1e-3, 1e-5, 0.3, 1 / 3, 7.0, 1e14 / 3]
+    grid = [t0 + k * h for h in steps for t0 in (0.0, -2.5, 1e3) for k in range(0, 3000, 7)]
+    edges = [0.0, -0.0, 5.0, 1e-4, 9.99999999999999e-05, 1e14, 999999999999999.9, 1e15, 1e16 - 2, 1e16, 1e17,
+             123456789012345.6, -1e-300, 5e-324, 1.7976931348623157e308, math.inf, -math.inf, math.nan]
+    spread = [rng.uniform(-1, 1) * 10.0 ** rng.randint(-20, 20) for _ in range(20000)]
+    for t in grid + edges + spread:
+        assert grid_text(t) == repr(grid_time(t)), t

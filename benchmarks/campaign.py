@@ -1,7 +1,8 @@
 """A campaign's per-case fixed cost and its 2-worker speedup: `python benchmarks/campaign.py [--out FILE] [--speedup]`.
 
-On the docking matrix (examples/campaigns/docking_matrix.toml, 36 runs since its guidance-profile axis,
-18 when results.md was measured; --campaign for another):
+On the 18-run docking matrix of the performance issue: examples/campaigns/docking_matrix.toml with
+the guidance profile `tuned` alone (the file has 36 runs since its guidance-profile axis; MATRIX);
+--campaign for another file (its cases with that profile, or all of them if it has no such setting):
 
 - **Per-case fixed overhead**, in CPU time of this process (time.process_time, so
   that other processes' load does not count): a case's run_case minus its
@@ -36,7 +37,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from state import ROOT, replace_section  # noqa: E402  (benchmarks/state.py, beside this script)
 
 from auv_cosim.orchestrator.algorithm import Master  # noqa: E402
-from auv_cosim.orchestrator.campaign import load_campaign, run_campaign  # noqa: E402
+from auv_cosim.orchestrator.campaign import Campaign, load_campaign, run_campaign  # noqa: E402
 from auv_cosim.orchestrator.campaign.case import CaseTask, run_case  # noqa: E402
 from auv_cosim.orchestrator.observers import CsvObserver  # noqa: E402
 from auv_cosim.orchestrator.pool import InstancePool  # noqa: E402
@@ -46,6 +47,7 @@ HEADING = "## (h) Campaign: per-case overhead, 1 and 2 workers"
 CASES = 5  # per mode, the first of them apart
 SIDE = 6  # cases per process for the cap
 QUIET = 1.0  # load average below which wall times are measured without --speedup
+MATRIX = {"guidance.profile": "tuned"}  # the cases kept: the matrix the performance issue measured
 
 
 class ModelClock:
@@ -76,10 +78,17 @@ class ModelClock:
         Master.initialize, Master.step, CsvObserver.finish = timed_initialize, first_step, timed_finish
 
 
+def matrix() -> Campaign:
+    """The campaign file's cases that have MATRIX's settings (or do not set them)."""
+    campaign = load_campaign(CAMPAIGN)
+    kept = tuple(c for c in campaign.cases if all(c.settings.get(k, v) == v for k, v in MATRIX.items()))
+    return dataclasses.replace(campaign, cases=kept)
+
+
 def overheads(work: Path, reuse: bool) -> list[float]:
     """CPU seconds of each case outside its model work, in campaign order, in this process."""
     clock = ModelClock()
-    campaign = load_campaign(CAMPAIGN)
+    campaign = matrix()
     pool = InstancePool() if reuse else None
     spent = []
     try:
@@ -99,7 +108,7 @@ def overheads(work: Path, reuse: bool) -> list[float]:
 
 def sweep_time(work: Path, workers: int) -> float:
     start = time.perf_counter()
-    result = run_campaign(load_campaign(CAMPAIGN), work / f"workers{workers}", workers=workers, plot=False,
+    result = run_campaign(matrix(), work / f"workers{workers}", workers=workers, plot=False,
                           say=lambda _: None)
     assert result.ok, result.failed
     return time.perf_counter() - start
@@ -107,7 +116,7 @@ def sweep_time(work: Path, workers: int) -> float:
 
 def serial_part(out: Path) -> None:
     """The first SIDE cases, serially in this process (the cap's plain Python process)."""
-    campaign = load_campaign(CAMPAIGN)
+    campaign = matrix()
     run_campaign(dataclasses.replace(campaign, cases=campaign.cases[:SIDE]), out, serial=True, plot=False,
                  say=lambda _: None)
 
@@ -141,6 +150,7 @@ class CampaignNumbers:
     """Per-case overheads (s CPU, in campaign order) by mode, and the wall times (s) if measured."""
     overheads: dict[str, list[float]]
     loads: dict[str, str]
+    cases: int  # in the sweeps
     walls: dict[str, float] | None = None
     wall_loads: str = ""
     skipped: str = ""
@@ -166,7 +176,7 @@ def measure_campaign(work: Path, speedup: bool) -> CampaignNumbers:
         before = load()
         overheads[mode] = overheads_apart(work, reuse)
         loads[mode] = f"{before} -> {load()}"
-    numbers = CampaignNumbers(overheads, loads)
+    numbers = CampaignNumbers(overheads, loads, len(matrix().cases))
     if not speedup and os.getloadavg()[0] >= QUIET:
         numbers.skipped = (f"Wall times not measured: load average {load()} (>= {QUIET}); rerun with --speedup on a "
                            "quiet machine.\n")
@@ -180,8 +190,9 @@ def measure_campaign(work: Path, speedup: bool) -> CampaignNumbers:
 
 def campaign_section(numbers: CampaignNumbers) -> str:
     shown = CAMPAIGN.relative_to(ROOT) if CAMPAIGN.is_relative_to(ROOT) else CAMPAIGN
-    lines = [f"{HEADING}\n", f"`python benchmarks/campaign.py`, on {shown} (this machine: "
-             f"{os.cpu_count()} cores). Per-case fixed overhead: CPU time of run_case minus the master's "
+    kept = ", ".join(f"{k} = {v}" for k, v in MATRIX.items())
+    lines = [f"{HEADING}\n", f"`python benchmarks/campaign.py`, on {shown}, its {numbers.cases} cases with {kept} "
+             f"(this machine: {os.cpu_count()} cores). Per-case fixed overhead: CPU time of run_case minus the master's "
              "initialization and stepping loop, in one process, the first case apart.\n",
              "| instances | first case (s CPU) | later cases, median (s CPU) | later cases, max | load average |",
              "|---|---|---|---|---|"]
@@ -195,7 +206,8 @@ def campaign_section(numbers: CampaignNumbers) -> str:
     lines += ["| | wall time (s) |", "|---|---|",
               f"| {SIDE} cases, one plain process alone | {walls['alone']:.2f} |",
               f"| the same, two processes side by side | {walls['pair']:.2f} |",
-              f"| sweep, --workers 1 | {walls['one']:.2f} |", f"| sweep, --workers 2 | {walls['two']:.2f} |", "",
+              f"| sweep of the {numbers.cases} cases, --workers 1 | {walls['one']:.2f} |",
+              f"| the same, --workers 2 | {walls['two']:.2f} |", "",
               f"Speedup {numbers.speedup:.2f}x against a cap of {numbers.cap:.2f}x "
               f"({numbers.speedup / numbers.cap:.1%} of it); load average {numbers.wall_loads}.\n"]
     return "\n".join(lines)

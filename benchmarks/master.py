@@ -19,25 +19,8 @@ from pathlib import Path
 import pandas as pd
 
 import run as bench  # benchmarks/run.py, beside this script
+from common import LoopClock
 from auv_cosim.orchestrator import load_wiring, run, with_overrides
-
-
-class LoopClock:
-    """An observer after the CSV's: CPU time from the first row, logged just before the stepping
-    loop, to its finish, called right after the CSV observer's."""
-
-    def __init__(self) -> None:
-        self.begun = self.seconds = 0.0
-
-    def start(self, columns: list[str]) -> None:
-        pass
-
-    def observe(self, t: float, row: list) -> None:
-        self.begun = time.process_time()
-        self.observe = lambda t, row: None  # the later rows cost one call
-
-    def finish(self) -> None:
-        self.seconds = time.process_time() - self.begun
 
 
 def mission_loop(out: Path, repeats: int) -> tuple[pd.DataFrame, float]:

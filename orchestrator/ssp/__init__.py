@@ -12,16 +12,26 @@ import argparse
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
+from importlib import import_module
 from pathlib import Path
+from typing import Any
 
 from ..stopping import removed_on_stop
 from ..wiring import Wiring
-from .reader import load_ssp
-from .writer import export_ssp
 
 SUFFIXES = (".ssp", ".ssd")
 
 __all__ = ["SUFFIXES", "export_ssp", "load_ssp", "register", "unpacked_ssp"]
+
+# Loaded on first use (PEP 562): every `auv-cosim` command imports this package to register
+# `export-ssp`, and a run of a wiring file needs neither the reader nor the writer (lxml, 70 ms).
+_HOMES = {"load_ssp": "reader", "export_ssp": "writer"}
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOMES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(import_module(f".{_HOMES[name]}", __name__), name)
 
 
 @contextmanager
@@ -29,6 +39,8 @@ def unpacked_ssp(path: Path, default_step: float | None = None,
                  default_stop: float | None = None) -> Iterator[Wiring]:
     """`load_ssp` with a private folder for a .ssp's files, removed when the block ends."""
     with tempfile.TemporaryDirectory(prefix="auvcosim_ssp_") as workdir, removed_on_stop(Path(workdir)):
+        from .reader import load_ssp
+
         yield load_ssp(path, Path(workdir), default_step, default_stop)
 
 
@@ -48,6 +60,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 def _export(args: argparse.Namespace) -> int:
     from ..cli import EXIT_OK
     from ..wiring import load_wiring
+
+    from .writer import export_ssp
 
     wiring = load_wiring(args.wiring)
     path = export_ssp(wiring, args.out or Path(f"{args.wiring.stem}.ssp"))

@@ -1,6 +1,7 @@
 """A run imports only what it uses: the docking mission without figures loads neither scipy
 (the controller's default designs ship with its FMU, components/controller/design.py) nor
-matplotlib or pandas; a design the build did not place still gets scipy's gain."""
+matplotlib, pandas, the SSP reader and writer or the campaign runner; a design the build did
+not place still gets scipy's gain."""
 
 from __future__ import annotations
 
@@ -21,7 +22,8 @@ _PROBE = """
 import sys
 from auv_cosim.orchestrator.cli import _main
 status = _main(sys.argv[1:])
-heavy = ("scipy", "scipy.signal", "scipy.linalg", "matplotlib", "pandas")
+heavy = ("scipy", "scipy.signal", "scipy.linalg", "matplotlib", "pandas", "auv_cosim.orchestrator.ssp.reader",
+         "auv_cosim.orchestrator.ssp.writer", "auv_cosim.orchestrator.campaign.runner")
 print("status", status)
 print("loaded", ",".join(m for m in heavy if m in sys.modules) or "-")
 """
@@ -40,7 +42,7 @@ def _probe(*args: str) -> str:
     return done.stdout
 
 
-def test_the_docking_mission_without_figures_imports_no_scipy_matplotlib_or_pandas(built_fmus, tmp_path):
+def test_the_docking_mission_without_figures_imports_no_scipy_matplotlib_pandas_ssp_or_campaign(built_fmus, tmp_path):
     out = _probe("run", str(_docking_wiring(tmp_path, built_fmus)), "-o", str(tmp_path / "out"), "--no-plots",
                  "--stop", "5", "-q")
     assert "loaded -" in out

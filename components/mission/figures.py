@@ -35,31 +35,38 @@ def planned_path(params: GuidanceParams, start: tuple[float, float, float]) -> n
     return plan_docking_path(start, params, parse_obstacles(params.obstacles_json)).waypoints
 
 
-_POINTS_PER_BLOCK = 256  # points against every segment at once: a block's arrays stay in the CPU's cache
+_POINTS_PER_BLOCK = 256  # consecutive track points measured together: they are near the same segments
+_SEGMENTS_PER_GROUP = 4  # segments bounded by one sphere, to rule them out at once
 
 
 def path_deviation(points: np.ndarray, path: np.ndarray) -> np.ndarray:
-    """For each point (n, 3), its offset (x, y, z) from the nearest point of the polyline path."""
+    """For each point (n, 3), its offset (x, y, z) from the nearest point of the polyline path.
+
+    Each block of points is measured against the segments that can be nearest to one of them: a
+    group of segments whose bounding sphere is farther from a point than the far side of another
+    group's sphere is not (with a margin for rounding). The nearest segment, its first one on a tie,
+    and the offset are those of measuring every segment, to the bit."""
     a, b = path[:-1], path[1:]
     ab = b - a
     length2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
+    groups = [slice(start, start + _SEGMENTS_PER_GROUP) for start in range(0, len(a), _SEGMENTS_PER_GROUP)]
+    centres = np.array([0.5 * (path[g.start:g.stop + 1].max(axis=0) + path[g.start:g.stop + 1].min(axis=0))
+                        for g in groups])
+    radii = np.array([np.linalg.norm(path[g.start:g.stop + 1] - c, axis=1).max() for g, c in zip(groups, centres)])
+    margin = 1e-9 * (1.0 + float(np.abs(path).max()) + float(np.abs(points).max()))
     deviation = np.empty_like(points, dtype=float)
     for start in range(0, len(points), _POINTS_PER_BLOCK):
         block = points[start:start + _POINTS_PER_BLOCK]
-        w = np.clip(((block[:, None, :] - a[None]) * ab[None]).sum(axis=2) / length2, 0.0, 1.0)
-        offsets = block[:, None, :] - (a[None] + w[..., None] * ab[None])
+        to_centres = np.linalg.norm(block[:, None, :] - centres[None], axis=2)
+        farthest_nearest = (to_centres + radii).min(axis=1, keepdims=True)  # some path point is this near
+        near = ((to_centres - radii) <= farthest_nearest + margin).any(axis=0)
+        segments = np.concatenate([np.arange(len(a))[g] for g, keep in zip(groups, near) if keep])
+        sa, sab = a[segments], ab[segments]
+        w = np.clip(((block[:, None, :] - sa[None]) * sab[None]).sum(axis=2) / length2[segments], 0.0, 1.0)
+        offsets = block[:, None, :] - (sa[None] + w[..., None] * sab[None])
         best = np.argmin((offsets * offsets).sum(axis=2), axis=1)
         deviation[start:start + len(block)] = offsets[np.arange(len(block)), best]
     return deviation
-
-
-def docking_target(params: GuidanceParams, start: tuple[float, float, float]) -> DockingGeometry | DockingPlan:
-    """Where the guidance docks (``.dock``, ``.axis``): N3 on the approach axis, or under the thesis
-    profile the end of the path it plans from ``start`` (docs/guidance.md, "Profiles")."""
-    geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
-    if params.profile == "tuned" or parse_waypoints(params.waypoints_json):
-        return geometry
-    return plan_docking_path(start, params, parse_obstacles(params.obstacles_json))
 
 
 def arrival_of(data: pd.DataFrame, target: DockingGeometry | DockingPlan, plant: str = "plant",

@@ -69,6 +69,15 @@ def path_deviation(points: np.ndarray, path: np.ndarray) -> np.ndarray:
     return deviation
 
 
+def docking_target(params: GuidanceParams, start: tuple[float, float, float]) -> DockingGeometry | DockingPlan:
+    """Where the guidance docks (``.dock``, ``.axis``): N3 on the approach axis, or under the thesis
+    profile the end of the path it plans from ``start`` (docs/guidance.md, "Profiles")."""
+    geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
+    if params.profile == "tuned" or parse_waypoints(params.waypoints_json):
+        return geometry
+    return plan_docking_path(start, params, parse_obstacles(params.obstacles_json))
+
+
 def arrival_of(data: pd.DataFrame, target: DockingGeometry | DockingPlan, plant: str = "plant",
                before: float = 0.0) -> Arrival | None:
     """The errors of a run's results at the docking plane, through ``target.dock`` normal to

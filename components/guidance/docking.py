@@ -156,7 +156,8 @@ def _homing_leg(q0: np.ndarray, geometry: DockingGeometry, params: GuidanceParam
     if float(np.linalg.norm(q0 - geometry.dock)) <= geometry.region_radius:
         return q0[None].copy()
     pf = PotentialField(tuple(geometry.entry_gate), tuple(obstacles), params.attraction_gain,
-                        params.attraction_exponent, params.repulsion_gain, params.influence_distance)
+                        params.attraction_exponent, params.repulsion_gain, params.influence_distance,
+                        squared=params.profile == "tuned")
     # tuned: homing runs to the minimum of its potential, the gate (section 4.6.1), so the vector
     # field always starts on the approach axis; docs/guidance.md says why not at |q| = 2D
     homing = descend(pf, q0, params.planning_step, max_steps=params.max_planning_steps)

@@ -6,7 +6,7 @@ same code draws contour plots and steps the virtual vehicle.
 The repulsive term uses Khatib's squared form ``1/2 xi_r (1/rho - 1/rho0)^2`` [69]. The thesis
 prints eq. (4.4) without the square, which makes the repulsive force jump from
 ``xi_r / (2 rho0^2)`` to zero at the influence distance; the squared form, the one of the
-cited source, fades out continuously.
+cited source, fades out continuously. ``squared=False`` is eq. (4.4) as printed.
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ class PotentialField:
 
     xi_a, m: attraction gain and exponent of eq. (4.3); m = 1 conic, m = 2 parabolic.
     xi_r, rho0: repulsion gain and influence distance (m) of eq. (4.4).
+    squared: Khatib's squared repulsion; False: eq. (4.4) as the thesis prints it.
     """
 
     goal: tuple[float, ...]
@@ -40,6 +41,7 @@ class PotentialField:
     m: int = 2
     xi_r: float = 1.0
     rho0: float = 1.2
+    squared: bool = True
 
     def __post_init__(self) -> None:
         if self.m not in (1, 2):
@@ -66,7 +68,7 @@ class PotentialField:
         for obstacle in self.obstacles:
             rho = obstacle.surface_distance(q)
             with np.errstate(divide="ignore"):
-                term = 0.5 * self.xi_r * (1.0 / rho - 1.0 / self.rho0) ** 2
+                term = 0.5 * self.xi_r * (1.0 / rho - 1.0 / self.rho0) ** (2 if self.squared else 1)
             total = total + np.where(rho <= 0.0, np.inf, np.where(rho <= self.rho0, term, 0.0))
         return total
 
@@ -79,7 +81,8 @@ class PotentialField:
             active = (rho > 0.0) & (rho <= self.rho0)
             safe_rho = np.where(active, rho, 1.0)
             # d rho / d q = (q - c) / |q - c|: the force points straight away from the centre
-            magnitude = -self.xi_r * (1.0 / safe_rho - 1.0 / self.rho0) / safe_rho**2
+            strength = 2.0 * (1.0 / safe_rho - 1.0 / self.rho0) if self.squared else 1.0
+            magnitude = -0.5 * self.xi_r * strength / safe_rho**2
             total = total + np.where(active, magnitude * d / np.where(r > 0.0, r, 1.0), 0.0)
         return total
 

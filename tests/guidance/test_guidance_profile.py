@@ -9,6 +9,8 @@ import pytest
 from auv_cosim.components.guidance import Guidance, GuidanceParams
 from auv_cosim.components.guidance.docking import plan_docking_path
 from auv_cosim.components.guidance.geometry import DockingGeometry
+from auv_cosim.components.guidance.obstacles import parse_obstacles
+from auv_cosim.components.guidance.potential_field import PotentialField
 from auv_cosim.components.guidance.vector_field import field_minimum
 from auv_cosim.components.guidance.waypoints import WaypointPath, waypoint_angle
 from auv_cosim.components.mission.figures import path_deviation
@@ -116,3 +118,29 @@ def test_the_thesis_guidance_arrives_at_the_end_of_its_path():
     after = guidance.update(0.05, end[0] + 0.015, 0.0, 20.0, 0.0, 0.0, 1.3)
     assert not before.done and after.done and after.phase == 2 and after.u_d == 0.0
     assert after.distance_to_dock == pytest.approx(0.015)
+
+
+def test_the_printed_eq_4_4_repulsion_jumps_at_the_influence_distance():
+    """Without Khatib's square the force is xi_r / (2 rho^2) up to rho0 and 0 beyond."""
+    obstacle = parse_obstacles('[{"center": [0, 0, 0], "radius": 1}]')
+    printed = PotentialField((10.0, 0.0, 0.0), obstacle, xi_r=2.0, rho0=1.5, squared=False)
+    squared = PotentialField((10.0, 0.0, 0.0), obstacle, xi_r=2.0, rho0=1.5)
+    inside, outside = np.array([2.499, 0.0, 0.0]), np.array([2.501, 0.0, 0.0])
+    assert printed.repulsive_gradient(inside)[0] == pytest.approx(-2.0 / (2 * 1.499**2))
+    assert squared.repulsive_gradient(inside)[0] == pytest.approx(-2.0 * (1 / 1.499 - 1 / 1.5) / 1.499**2)
+    assert printed.repulsive_gradient(outside)[0] == squared.repulsive_gradient(outside)[0] == 0.0
+
+
+def test_thesis_homing_rides_the_influence_sphere_of_the_obstacles():
+    """With the printed eq. 4.4 the repulsion at rho0 (3e4 / 3200 = 9.4) outweighs the conic pull
+    (0.5), so the homing path stays outside every obstacle's influence distance, less one step."""
+    text = '[{"center": [-690, -160, 8], "radius": 20}, {"center": [-600, -75, 14], "radius": 15}]'
+    obstacles = parse_obstacles(text)
+
+    def clearance(profile: str) -> float:
+        params = GuidanceParams(profile=profile, obstacles_json=text)
+        homing = plan_docking_path((-800.0, -250.0, 5.0), params, obstacles).homing_path
+        return min(float(o.surface_distance(homing).min()) for o in obstacles)
+
+    bound = GuidanceParams().influence_distance - GuidanceParams().planning_step
+    assert clearance("thesis") >= bound > clearance("tuned")  # Khatib's fading force lets the path in

@@ -144,3 +144,12 @@ def test_thesis_homing_rides_the_influence_sphere_of_the_obstacles():
 
     bound = GuidanceParams().influence_distance - GuidanceParams().planning_step
     assert clearance("thesis") >= bound > clearance("tuned")  # Khatib's fading force lets the path in
+
+
+def test_thesis_arrival_counts_only_on_the_last_stretch_behind_the_end_plane():
+    """A start beside the dock: the path begins ahead of the plane through its end and comes back
+    behind it; only a crossing after that counts as arrival (final_approach_index)."""
+    result = plan("thesis", (0.0, -600.0, 20.0))
+    along = (result.waypoints - result.dock) @ GEOMETRY.axis
+    k = result.final_approach_index
+    assert along[:k].max() >= 0.0 and (along[k:-1] < 0.0).all() and along[-1] == 0.0

@@ -177,10 +177,11 @@ def guidance_core(data: pd.DataFrame, params) -> float:
     return best(measure)
 
 
-def fmu_stepped(identifier: str, inputs: dict[str, str], starts: dict[str, float], data: pd.DataFrame,
-                clock=time.perf_counter, repeats: int = REPEATS) -> float:
-    """One FMU alone through fmpy, its inputs replayed from the mission. Per step: set the inputs, get
-    the outputs, doStep: the order in which a master reads feedthrough outputs at a time point."""
+def replaying(identifier: str, inputs: dict[str, str], starts: dict[str, float], data: pd.DataFrame
+              ) -> Callable[[], tuple[Instance, Callable[[int], None]]]:
+    """An FMU of the mission through fmpy, its inputs replayed: a function that instantiates and
+    initializes it and returns it with its step k. A step sets the inputs, gets the outputs and
+    calls doStep: the order in which a master reads feedthrough outputs at a time point."""
     path = FMUS / f"{identifier}.fmu"
     info = read_fmu(path)
     folder = extract_fmu(path)
@@ -188,7 +189,7 @@ def fmu_stepped(identifier: str, inputs: dict[str, str], starts: dict[str, float
     out_vars = [info.variables[name] for name in info.names("output")]
     values = data[list(inputs.values())].to_numpy()
 
-    def measure() -> float:
+    def start() -> tuple[Instance, Callable[[int], None]]:
         inst = Instance(identifier.lower(), info, folder, lambda *_: None, in_vars, out_vars)
         for name, value in starts.items():
             inst.set_start(info.variables[name], value)
@@ -197,16 +198,41 @@ def fmu_stepped(identifier: str, inputs: dict[str, str], starts: dict[str, float
         buffer[:] = list(values[0])
         inst.push_inputs()
         inst.exit_initialization()
-        start = clock()
-        for k in range(STEPS):
+
+        def step(k: int) -> None:
             buffer[:] = list(values[k])
             inst.push_inputs()
             inst.pull_outputs()
             inst.do_step(k * STEP, STEP)
-        elapsed = clock() - start
-        inst.close()
+        return inst, step
+    return start
+
+
+def fmus_stepped(fmus: list[tuple[str, dict[str, str], dict[str, float]]], data: pd.DataFrame,
+                 clock=time.perf_counter, repeats: int = REPEATS) -> float:
+    """These FMUs stepped in turn in one loop through fmpy (`replaying`), with no master; one FMU alone
+    is (b). The three of the mission in turn cost more than the sum of each alone: at every step each
+    evicts the others' code and data from the caches, the least a lockstep master pays."""
+    starts = [replaying(*how, data) for how in fmus]
+
+    def measure() -> float:
+        started = [start() for start in starts]
+        steps = [step for _, step in started]
+        begun = clock()
+        for k in range(STEPS):
+            for step in steps:
+                step(k)
+        elapsed = clock() - begun
+        for inst, _ in started:
+            inst.close()
         return elapsed
     return best(measure, repeats)
+
+
+def fmu_stepped(identifier: str, inputs: dict[str, str], starts: dict[str, float], data: pd.DataFrame,
+                clock=time.perf_counter, repeats: int = REPEATS) -> float:
+    """One FMU alone through fmpy, its inputs replayed from the mission."""
+    return fmus_stepped([(identifier, inputs, starts)], data, clock, repeats)
 
 
 def stepped_alone(wiring) -> dict[str, tuple[str, dict[str, str], dict[str, float]]]:
@@ -375,8 +401,12 @@ def report(m: dict, failures: dict[str, str], started: dict[str, str]) -> str:
     parts.append("## (b) FMUs through fmpy, alone\n")
     if fmu and fmu_cpu:
         body = [line(n, s, fmu_cpu[n]) + ([f"{s / core[n]:.2f}"] if core else ["-"]) for n, s in fmu.items()]
-        parts.append(table(HEADER + ["(b)/(a), wall"], body + [line("sum", sum(fmu.values()), sum(fmu_cpu.values()))
-                                                                + ["-"]]))
+        body.append(line("sum", sum(fmu.values()), sum(fmu_cpu.values())) + ["-"])
+        in_turn = m.get("in_turn")
+        if in_turn:
+            body.append(line("the three in turn in one loop, no master (the floor of a lockstep master)",
+                             in_turn["perf_counter"], in_turn["process_time"]) + ["-"])
+        parts.append(table(HEADER + ["(b)/(a), wall"], body))
     else:
         parts.append(not_measured("(b) FMUs alone", failures))
     parts.append("## (c) the mission through the orchestrator\n")
@@ -507,6 +537,9 @@ def measure(work: Path, peers: bool) -> tuple[dict, dict[str, str]]:
                            failures)
         m["fmu_cpu"] = attempt("(b) FMUs alone, CPU time", lambda: {
             n: fmu_stepped(*how, data, clock=time.process_time) for n, how in alone.items()}, failures)
+        m["in_turn"] = attempt("(b) the three FMUs in turn, no master", lambda: {
+            clock.__name__: fmus_stepped(list(alone.values()), data, clock) for clock in (time.perf_counter,
+                                                                                       time.process_time)}, failures)
         m["laws"] = attempt("(e) laws", lambda: {law: controller_core(data, law)
                                                  for law in ("smc", "hosmc", "sdre", "sdre_hosmc")}, failures)
     m.update(attempt("(c) auv-cosim run, without and with figures", lambda: auv_cosim_processes(work), failures)

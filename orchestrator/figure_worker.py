@@ -4,10 +4,13 @@ Importing matplotlib and pandas costs about 0.7 s of CPU, and drawing a run's fi
 as much as the docking mission itself. A run that will draw figures therefore starts this
 worker first. It imports them on the machine's other core while the master steps the FMUs;
 once the run is over it draws the master's plots (`plots.plot_results`) and the wiring's figure
-set (`plots.plot_figure_set`), each in a process of its own forked from it where the machine
-has a second core (Linux). The files, their order and an error in drawing them (one line, or a
-traceback with --debug) are those of drawing them in the master's process, which is what
-happens if the worker cannot start or dies.
+set (`plots.plot_figure_set`), each in a process of its own forked from it. That pays only
+with a core to spare (two cores or more and a load average that leaves one free): on a busy
+machine the run draws its figures itself, as before, since there the worker's own start-up
+only adds to the run (measured at a load of 5 on 2 cores: 11.4 s against 9.8 s). The files,
+their order and an error in drawing them (one line, or a traceback with --debug) are those of
+drawing them in the master's process, which is also what happens if the worker cannot start
+or dies.
 """
 
 from __future__ import annotations
@@ -27,13 +30,17 @@ from .system import System
 
 
 class FigureWorker:
-    """The worker of one run: start it before the run, then `draw` or `close` it."""
+    """The worker of one run: start it before the run, then `draw` or `close` it. On a machine
+    without a core to spare it starts none, and `draw` draws in this process."""
 
     def __init__(self, figure_set: str | None) -> None:
         self._figure_set = figure_set
+        self._process: subprocess.Popen[bytes] | None = None
+        if not _core_to_spare():
+            return
         read, write = os.pipe()
         try:
-            self._process: subprocess.Popen[bytes] | None = subprocess.Popen(
+            self._process = subprocess.Popen(
                 [sys.executable, "-m", __name__, str(write), figure_set or ""], stdin=subprocess.PIPE,
                 pass_fds=(write,))
         except OSError:
@@ -89,9 +96,17 @@ def draw_figures(csv: Path, system: System, out_dir: Path, figure_set: str | Non
     tasks: list[Callable[[], list[Path]]] = [partial(plot_results, csv, out_dir)]
     if figure_set:
         tasks.append(partial(plot_figure_set, figure_set, csv, system, out_dir))
-    if not (parallel and len(tasks) > 1 and sys.platform.startswith("linux") and len(os.sched_getaffinity(0)) > 1):
+    if not (parallel and len(tasks) > 1 and sys.platform.startswith("linux") and _core_to_spare()):
         return [path for task in tasks for path in task()]
     return [path for paths in _in_parallel(tasks) for path in paths]
+
+
+def _core_to_spare() -> bool:
+    """Whether a second process would get a core of its own: two or more cores, and a load average
+    (the last minute's runnable processes, this one included) that leaves one free. On a machine
+    already busy, a worker's own start-up (0.3 s of CPU) only adds to the run."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return cores > 1 and os.getloadavg()[0] <= cores - 1
 
 
 def _in_parallel(tasks: list[Callable[[], Any]]) -> list[Any]:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from auv_cosim.orchestrator import load_wiring, prepare, run
+from auv_cosim.orchestrator import figure_worker, load_wiring, prepare, run
 from auv_cosim.orchestrator.figure_worker import FigureWorker, draw_figures
 from tests.support import build_c_gain, run_cli, write_wiring
 
@@ -26,7 +26,8 @@ _LOOP = """
 
 
 @pytest.fixture()
-def finished_run(tmp_path):
+def finished_run(tmp_path, monkeypatch):
+    monkeypatch.setattr(figure_worker, "_core_to_spare", lambda: True)  # a worker however busy the machine
     build_c_gain(tmp_path, sampled=True)
     wiring = load_wiring(write_wiring(tmp_path / "loop.toml", _LOOP))
     result = run(wiring, tmp_path / "run", say=lambda text: None)

@@ -138,7 +138,8 @@ def plant_core(data: pd.DataFrame) -> float:
     first = data.iloc[0]
 
     def measure() -> float:
-        plant = AuvPlant(PlantParameters(eta0=tuple(first[f"plant.{n}"] for n in ("x", "y", "z", "phi", "theta", "psi")),
+        eta0 = tuple(first[f"plant.{n}"] for n in ("x", "y", "z", "phi", "theta", "psi"))
+        plant = AuvPlant(PlantParameters(eta0=eta0,
                                          nu0=tuple(first[f"plant.{n}"] for n in ("u", "v", "w", "p", "q", "r"))))
         start = time.perf_counter()
         for k in range(STEPS):
@@ -285,16 +286,21 @@ def cofmupy_config(wiring, path: Path) -> Path:
     return path
 
 
-def cofmupy(out: Path, data: pd.DataFrame) -> dict:
-    """The docking system in CoFmuPy (its own venv, made by benchmarks/peers/setup_cofmupy.sh if missing),
-    one process per repeat: best wall and CPU seconds of its stepping loop and of its start."""
+def cofmupy_venv() -> Path:
+    """CoFmuPy's python, its venv made first by benchmarks/peers/setup_cofmupy.sh if missing."""
     python = COFMUPY_VENV / "bin" / "python"
     if not python.is_file():
-        progress("(d) CoFmuPy: creating its venv, benchmarks/.venv-cofmupy")
         done = subprocess.run(["sh", str(BENCH / "peers" / "setup_cofmupy.sh")], capture_output=True, text=True,
                               env={**os.environ, "PYTHON": sys._base_executable})
         if done.returncode != 0:
             raise RuntimeError(f"benchmarks/peers/setup_cofmupy.sh failed: {(done.stdout + done.stderr).strip()}")
+    return python
+
+
+def cofmupy(out: Path, data: pd.DataFrame) -> dict:
+    """The docking system in CoFmuPy (its own venv, made by benchmarks/peers/setup_cofmupy.sh if missing),
+    one process per repeat: best wall and CPU seconds of its stepping loop and of its start."""
+    python = cofmupy_venv()
     config = cofmupy_config(with_overrides(load_wiring(WIRING), stop=STOP), out / "cofmupy.json")
     runs = []
     for _ in range(REPEATS):
@@ -334,7 +340,7 @@ def targets(m: dict) -> list[list[str]]:
             shown, ok = value()
         except (KeyError, TypeError, ZeroDivisionError):
             shown, ok = "not measured", None
-        out.append([name, shown, bound, "-" if ok is None else met(ok)])
+        out.append([name, shown, bound, "not judged" if ok is None else met(ok)])
 
     fmu_cpu = lambda: sum(m["fmu_cpu"].values())  # noqa: E731
     fmu_wall = lambda: sum(m["fmu"].values())  # noqa: E731
@@ -343,8 +349,8 @@ def targets(m: dict) -> list[list[str]]:
            "<= 1.15x")
     target("the same, wall time",
            lambda: (f"{m['mission']['loop'] / fmu_wall():.2f}x", m["mission"]["loop"] / fmu_wall() <= 1.15), "<= 1.15x")
-    for key, bound in (("process", 300), ("process_plots", 200)):
-        target(f"`{m[key]['command'] if key in m and m[key] else key}`, whole process, real-time factor",
+    for key, bound, flags in (("process", 300, " --no-plots"), ("process_plots", 200, "")):
+        target(f"`auv-cosim run examples/docking.toml{flags}`, whole process, real-time factor",
                lambda key=key, bound=bound: (f"{m[key]['end'] / m[key]['wall']:.0f}x",
                                              m[key]["end"] / m[key]["wall"] >= bound), f">= {bound}x")
     for mode in ("pitch", "depth"):
@@ -354,12 +360,18 @@ def targets(m: dict) -> list[list[str]]:
                    "<= 100 us")
     target("campaign per-case fixed overhead (reused instances, median of the later cases, CPU)",
            lambda: (f"{m['campaign'].overhead:.3f} s", m["campaign"].overhead <= 0.1), "<= 0.1 s")
-    target("2-worker speedup on the 18-run docking matrix (cap beside it)",
-           lambda: (f"{m['campaign'].speedup:.2f}x (cap {m['campaign'].cap:.2f}x, "
-                    f"{m['campaign'].speedup / m['campaign'].cap:.1%} of it)",
-                    m["campaign"].speedup >= 1.72 and m["campaign"].speedup >= 0.96 * m["campaign"].cap),
+    target("2-worker speedup on the 18-run docking matrix (cap beside it)", lambda: speedup(m["campaign"]),
            ">= 1.72x and >= 96 % of the cap")
     return out
+
+
+def speedup(c) -> tuple[str, bool | None]:
+    """The speedup against its cap; not judged when it beats the cap by more than the 4 % the target allows
+    below it, which only a change of the machine's load between the two measurements can do."""
+    shown = f"{c.speedup:.2f}x (cap {c.cap:.2f}x, {c.speedup / c.cap:.1%} of it)"
+    if c.speedup > 1.04 * c.cap:
+        return shown + ": above the cap, so the load changed between them; rerun on a quiet machine", None
+    return shown, c.speedup >= 1.72 and c.speedup >= 0.96 * c.cap
 
 
 def commit() -> str:
@@ -525,6 +537,9 @@ def write_readme(table_text: str) -> None:
 
 def measure(work: Path, peers: bool) -> tuple[dict, dict[str, str]]:
     m, failures = {}, {}
+    if peers and not (COFMUPY_VENV / "bin" / "python").is_file():  # installed before any timing, not between
+        progress("creating CoFmuPy's venv, benchmarks/.venv-cofmupy (benchmarks/peers/setup_cofmupy.sh)")
+        attempt("(d) CoFmuPy", cofmupy_venv, failures)
     m["mission"] = attempt("(c) the mission, stepping loop and whole run", lambda: mission(work), failures)
     data = m["mission"]["data"] if m["mission"] else None
     wiring = load_wiring(WIRING)
@@ -547,7 +562,7 @@ def measure(work: Path, peers: bool) -> tuple[dict, dict[str, str]]:
     m["libcosim"] = attempt("(d) libcosim", lambda: libcosim(work), failures)
     if not peers:
         failures["(d) CoFmuPy"] = "skipped (--no-peers)"
-    elif data is not None:
+    elif data is not None and "(d) CoFmuPy" not in failures:
         m["cofmupy"] = attempt("(d) CoFmuPy", lambda: cofmupy(work, data), failures)
     sdre = attempt("(e2) SDRE", lambda: sdre_section(work), failures)
     if sdre:
@@ -580,7 +595,8 @@ def main() -> None:
         write_readme(readme_block(m, started))
         print(f"written: {ROOT / 'README.md'} (performance table)")
     sys.stdout.flush()
-    os._exit(1 if failures and set(failures) != {"(d) CoFmuPy"} else 0)  # pythonfmu's finalizer (docs/fmi-notes.md)
+    ours_failed = set(failures) - {"(d) CoFmuPy"}  # a peer we do not ship may fail; our own sections may not
+    os._exit(1 if ours_failed else 0)  # pythonfmu's finalizer at exit (docs/fmi-notes.md)
 
 
 if __name__ == "__main__":

@@ -124,7 +124,7 @@ def auv_cosim_processes(out: Path) -> dict[str, dict]:
     runs: dict[str, list[tuple[float, float, float]]] = {kind: [] for kind in kinds}
     for i in range(PROCESS_REPEATS):
         for kind, flags in kinds.items():
-            runs[kind].append(one_run(out / f"{kind}{i}", no_plots=bool(flags)))
+            runs[kind].append(one_run(ROOT, out / f"{kind}{i}", no_plots=bool(flags)))
     return {kind: {"wall": min(r[0] for r in runs[kind]), "cpu": min(r[1] for r in runs[kind]),
                    "end": runs[kind][0][2], "figures": len(list((out / f"{kind}0").rglob("*.png"))),
                    "command": " ".join(["auv-cosim run examples/docking.toml", *flags])}

@@ -133,49 +133,64 @@ def auv_cosim_processes(out: Path) -> dict[str, dict]:
 
 # --- (a) the cores and (b) the FMUs alone ---
 
-def plant_core(data: pd.DataFrame) -> float:
+def clocks() -> tuple[float, float]:
+    return time.perf_counter(), time.process_time()
+
+
+def since(start: tuple[float, float]) -> tuple[float, float]:
+    """Wall and CPU seconds since `clocks()` gave start."""
+    return time.perf_counter() - start[0], time.process_time() - start[1]
+
+
+def best_of_each(measure) -> tuple[float, float]:
+    """The least wall and the least CPU time of REPEATS calls of measure."""
+    times = [measure() for _ in range(REPEATS)]
+    return min(t[0] for t in times), min(t[1] for t in times)
+
+
+def plant_core(data: pd.DataFrame) -> tuple[float, float]:
     commands = rows(data, ("delta_r", "delta_s", "n"), "controller")
     first = data.iloc[0]
 
-    def measure() -> float:
+    def measure() -> tuple[float, float]:
         eta0 = tuple(first[f"plant.{n}"] for n in ("x", "y", "z", "phi", "theta", "psi"))
         plant = AuvPlant(PlantParameters(eta0=eta0,
                                          nu0=tuple(first[f"plant.{n}"] for n in ("u", "v", "w", "p", "q", "r"))))
-        start = time.perf_counter()
+        start = clocks()
         for k in range(STEPS):
             delta_r, delta_s, n = commands[k]
             plant.step(k * STEP, STEP, delta_r, delta_s, 0.0, n)
             plant.outputs()
-        return time.perf_counter() - start
-    return best(measure)
+        return since(start)
+    return best_of_each(measure)
 
 
-def controller_core(data: pd.DataFrame, law: str = "smc") -> float:
+def controller_core(data: pd.DataFrame, law: str = "smc") -> tuple[float, float]:
     inputs = controller_inputs(data)
     parameters = ControllerParameters(heading_law=law, depth_law=law, depth_mode="pitch")
 
-    def measure() -> float:
+    def measure() -> tuple[float, float]:
         controller = AuvController(parameters)
-        start = time.perf_counter()
+        start = clocks()
         for k in range(STEPS):
             controller.outputs(inputs[k])
             controller.advance(k * STEP, STEP, inputs[k])
-        return time.perf_counter() - start
-    return best(measure)
+        return since(start)
+    return best_of_each(measure)
 
 
-def guidance_core(data: pd.DataFrame, params) -> float:
+def guidance_core(data: pd.DataFrame, params) -> tuple[float, float]:
     positions = rows(data, ("x", "y", "z", "psi", "theta", "u"), "plant")
 
-    def measure() -> float:
+    def measure() -> tuple[float, float]:
         guidance = Guidance(params)
         guidance.plan(*positions[0][:3])  # planning once is set-up, not a step
-        start = time.perf_counter()
+        start = clocks()
         for k in range(STEPS):
             guidance.update(k * STEP, *positions[k])
             guidance.advance(STEP)
-        return time.perf_counter() - start
-    return best(measure)
+        return since(start)
+    return best_of_each(measure)
 
 
 def replaying(identifier: str, inputs: dict[str, str], starts: dict[str, float], data: pd.DataFrame
@@ -407,18 +422,21 @@ def report(m: dict, failures: dict[str, str], started: dict[str, str]) -> str:
                   "\n".join(f"- {what}: `{error}`" for what, error in failures.items()) + "\n"]
     parts.append("## (a) component cores, direct\n")
     if core:
-        parts.append(table(HEADER, [line(n, s) for n, s in core.items()] + [line("sum", sum(core.values()))]))
+        core_cpu = m["core_cpu"]
+        parts.append(table(HEADER, [line(n, s, core_cpu[n]) for n, s in core.items()]
+                           + [line("sum", sum(core.values()), sum(core_cpu.values()))]))
     else:
         parts.append(not_measured("(a) cores", failures))
     parts.append("## (b) FMUs through fmpy, alone\n")
     if fmu and fmu_cpu:
-        body = [line(n, s, fmu_cpu[n]) + ([f"{s / core[n]:.2f}"] if core else ["-"]) for n, s in fmu.items()]
+        body = [line(n, s, fmu_cpu[n]) + ([f"{fmu_cpu[n] / m['core_cpu'][n]:.2f}"] if core else ["-"])
+                for n, s in fmu.items()]
         body.append(line("sum", sum(fmu.values()), sum(fmu_cpu.values())) + ["-"])
         in_turn = m.get("in_turn")
         if in_turn:
             body.append(line("the three in turn in one loop, no master (the floor of a lockstep master)",
                              in_turn["perf_counter"], in_turn["process_time"]) + ["-"])
-        parts.append(table(HEADER + ["(b)/(a), wall"], body))
+        parts.append(table(HEADER + ["(b)/(a), CPU"], body))
     else:
         parts.append(not_measured("(b) FMUs alone", failures))
     parts.append("## (c) the mission through the orchestrator\n")
@@ -468,7 +486,7 @@ def report(m: dict, failures: dict[str, str], started: dict[str, str]) -> str:
             parts.append(table(["ratio (same 6000 steps)", "wall", "CPU"], ratios))
     parts.append("\n".join(f"- {n}" for n in notes) + "\n")
     parts.append("## (e) controller core per step, by law (outputs + advance, both fin loops on the law; "
-                 "wall clock)\n")
+                 "CPU time)\n")
     parts.append(cost_table({law: s / STEPS * 1e6 for law, s in m["laws"].items()}) if m.get("laws")
                  else not_measured("(e) laws", failures))
     parts.append(f"{SDRE_HEADING}\n")
@@ -545,8 +563,10 @@ def measure(work: Path, peers: bool) -> tuple[dict, dict[str, str]]:
     wiring = load_wiring(WIRING)
     if data is not None:
         params = guidance_parameters(wiring.components["guidance"].parameters)
-        m["core"] = attempt("(a) cores", lambda: {"plant": plant_core(data), "controller (SMC)": controller_core(data),
-                                                  "guidance": guidance_core(data, params)}, failures)
+        cores = attempt("(a) cores", lambda: {"plant": plant_core(data), "controller (SMC)": controller_core(data),
+                                              "guidance": guidance_core(data, params)}, failures)
+        if cores:
+            m["core"], m["core_cpu"] = ({n: t[i] for n, t in cores.items()} for i in (0, 1))
         alone = stepped_alone(wiring)
         m["fmu"] = attempt("(b) FMUs alone", lambda: {n: fmu_stepped(*how, data) for n, how in alone.items()},
                            failures)
@@ -555,7 +575,7 @@ def measure(work: Path, peers: bool) -> tuple[dict, dict[str, str]]:
         m["in_turn"] = attempt("(b) the three FMUs in turn, no master", lambda: {
             clock.__name__: fmus_stepped(list(alone.values()), data, clock) for clock in (time.perf_counter,
                                                                                        time.process_time)}, failures)
-        m["laws"] = attempt("(e) laws", lambda: {law: controller_core(data, law)
+        m["laws"] = attempt("(e) laws", lambda: {law: controller_core(data, law)[1]
                                                  for law in ("smc", "hosmc", "sdre", "sdre_hosmc")}, failures)
     m.update(attempt("(c) auv-cosim run, without and with figures", lambda: auv_cosim_processes(work), failures)
              or {})

@@ -53,6 +53,7 @@ from common import (FMUS, REPEATS, ROOT, STEP, STEPS, STOP, WIRING, LoopClock, b
 from auv_cosim.components.controller.controller import AuvController  # noqa: E402
 from auv_cosim.components.controller.parameters import ControllerParameters  # noqa: E402
 from auv_cosim.components.controller.table import cost_table  # noqa: E402
+from auv_cosim.components.fmi.provenance import BUILT_FROM, stale_warning  # noqa: E402
 from auv_cosim.components.guidance import Guidance  # noqa: E402
 from auv_cosim.components.plant import AuvPlant, PlantParameters  # noqa: E402
 from auv_cosim.components.slaves.guidance import guidance_parameters  # noqa: E402
@@ -593,14 +594,28 @@ def measure(work: Path, peers: bool) -> tuple[dict, dict[str, str]]:
     return m, failures
 
 
+def fmus_problem() -> str | None:
+    """Why the built FMUs cannot be measured (missing, or older than the sources they bundle), or None."""
+    for name in ("AuvPlant", "AuvController", "AuvGuidance"):
+        path = FMUS / f"{name}.fmu"
+        if not path.is_file():
+            return f"{path} is missing; build the FMUs first: auv-cosim build"
+        for record in Path(extract_fmu(path)).glob(f"resources/*/{BUILT_FROM}"):
+            stale = stale_warning(record.parent)
+            if stale:
+                return f"{path}: {stale}"
+    return None
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=BENCH / "results.md", help="Markdown report")
     parser.add_argument("--readme", action="store_true", help="also rewrite the README's performance table")
     parser.add_argument("--no-peers", action="store_true", help="leave CoFmuPy out (no venv of its own)")
     args = parser.parse_args()
-    if not all((FMUS / f"{n}.fmu").is_file() for n in ("AuvPlant", "AuvController", "AuvGuidance")):
-        sys.exit("benchmarks: build the FMUs first: auv-cosim build")
+    problem = fmus_problem()
+    if problem:
+        sys.exit(f"benchmarks: {problem}")
     started = {"at": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
                "commit": commit(), "load": load_average()}
     start = time.perf_counter()

@@ -16,6 +16,7 @@ and it does not depend on where the path entered the docking region.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -60,10 +61,24 @@ def field_minimum(nodes: np.ndarray, weights: Sequence[float], start: np.ndarray
             return nodes[k].copy()
     q = (w[:, None] * nodes).sum(axis=0) / w.sum() if start is None else np.asarray(start, dtype=float)
     scale = float(np.ptp(nodes, axis=0).max())
+    return np.array(_weiszfeld(nodes.tolist(), w.tolist(), q.tolist(), scale))
+
+
+def _weiszfeld(nodes: list[list[float]], w: list[float], q: list[float], scale: float) -> list[float]:
+    """Weiszfeld's iteration from q, in plain floats: the sums in numpy's order (left to right), so
+    each iterate is numpy's to the bit. Only the convergence test differs: numpy's norm of a vector
+    is a dot product that rounds differently here, so a step within 1e-6 of the tolerance is measured
+    by numpy, and the iteration stops where numpy's would."""
+    tolerance, floor = 1e-12 * scale, 1e-12 * scale
     for _ in range(10_000):
-        r = np.maximum(np.linalg.norm(nodes - q, axis=1), 1e-12 * scale)
-        updated = ((w / r)[:, None] * nodes).sum(axis=0) / (w / r).sum()
-        if float(np.linalg.norm(updated - q)) < 1e-12 * scale:
+        factors = [wi / max(math.sqrt(sum([(a - b) * (a - b) for a, b in zip(node, q)])), floor)
+                   for node, wi in zip(nodes, w)]
+        total = sum(factors)
+        updated = [sum([f * node[i] for f, node in zip(factors, nodes)]) / total for i in range(len(q))]
+        step = math.sqrt(sum([(a - b) * (a - b) for a, b in zip(updated, q)]))
+        if abs(step - tolerance) <= 1e-6 * tolerance:
+            step = float(np.linalg.norm(np.array(updated) - np.array(q)))
+        if step < tolerance:
             return updated
         q = updated
     return q

@@ -89,3 +89,28 @@ def test_three_d_path_converges_into_the_plane_of_the_nodes():
     assert abs(result.points[-1, 2] - 20.0) < 0.5
     depth_error = np.abs(result.points[:, 2] - 20.0)
     assert (np.diff(depth_error) <= 1e-3).all()
+
+
+def _numpy_weiszfeld(nodes, w, q, scale):
+    """The iteration as numpy computes it, for field_minimum's plain-float one to match."""
+    for _ in range(10_000):
+        r = np.maximum(np.linalg.norm(nodes - q, axis=1), 1e-12 * scale)
+        updated = ((w / r)[:, None] * nodes).sum(axis=0) / (w / r).sum()
+        if float(np.linalg.norm(updated - q)) < 1e-12 * scale:
+            return updated
+        q = updated
+    return q
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+def test_weiszfeld_in_plain_floats_is_numpys_to_the_bit(dimension):
+    rng = np.random.default_rng(dimension)
+    for _ in range(40):
+        nodes = rng.normal(0.0, 200.0, (3, dimension))
+        w = rng.uniform(0.3, 2.0, 3)
+        start = nodes.mean(axis=0) + rng.normal(0.0, 50.0, dimension)
+        got = field_minimum(nodes, w, start)
+        if any(np.array_equal(got, node) for node in nodes):
+            continue  # the minimum at a node: no iteration
+        expected = _numpy_weiszfeld(nodes, w, start, float(np.ptp(nodes, axis=0).max()))
+        assert np.array_equal(got.view(np.int64), expected.view(np.int64))

@@ -61,7 +61,7 @@ class FigureWorker:
             except (OSError, EOFError, pickle.UnpicklingError):
                 reply = None
             finally:
-                self.close()
+                self.close(wait=reply is not None)
         if reply is None:  # never forked here: this process holds the run's FMUs
             return draw_figures(csv, system, out_dir, self._figure_set, parallel=False)
         kind, value = reply
@@ -69,21 +69,20 @@ class FigureWorker:
             raise value
         return value
 
-    def close(self) -> None:
-        """End the worker (it draws nothing once its job's pipe is closed)."""
+    def close(self, wait: bool = False) -> None:
+        """End the worker: let it exit once it has replied (``wait``), else stop it now (no figures
+        wanted, or an interruption while it drew)."""
         if self._process is None:
             return
         process, self._process = self._process, None
+        if not wait:
+            process.kill()
         if process.stdin and not process.stdin.closed:
             try:
                 process.stdin.close()
             except OSError:  # the worker has gone already
                 pass
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
+        process.wait()
         self._replies.close()
 
 
@@ -116,10 +115,12 @@ def _in_parallel(tasks: list[Callable[[], Any]]) -> list[Any]:
         read, write = os.pipe()
         pid = os.fork()
         if pid == 0:  # the child: its task's outcome into the pipe, then leave without the parent's exit handlers
-            os.close(read)
-            with os.fdopen(write, "wb") as out:
-                out.write(pickle.dumps(_outcome(task)))
-            os._exit(0)
+            try:
+                os.close(read)
+                with os.fdopen(write, "wb") as out:
+                    out.write(pickle.dumps(_outcome(task)))
+            finally:
+                os._exit(0)
         os.close(write)
         children.append((pid, read))
     last = _outcome(tasks[-1])

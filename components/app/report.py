@@ -39,7 +39,7 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
 
 # chapter 3's three, then chapter 5's: the matrix, the currents, the laws
 CAMPAIGNS = ("controller_study", "controller_switching", "coefficient_study", "docking_matrix", "docking_currents",
-             "docking_laws")
+             "docking_laws", "thesis_path")
 
 
 def _report(args: argparse.Namespace) -> int:
@@ -74,11 +74,13 @@ def build_report(out: Path, workers: int | None = None, runs: Path | None = None
              "Every number below comes from a co-simulation of our FMUs (AuvPlant, AuvController, AuvGuidance) "
              "by the auv-cosim master; the campaign files are in examples/campaigns/. The thesis's numbers are "
              "copied from its figures and tables. Regenerate with `auv-cosim report OUTDIR`.\n"]
-    chapter3, chapter5 = CAMPAIGNS[:3], CAMPAIGNS[3:]
+    chapter3, chapter5 = CAMPAIGNS[:3], CAMPAIGNS[3:6]
     parts += _chapter3(out / "chapter3", [sweep(n) for n in chapter3])
     say(f"[{next(stages)}/{total}] chapter 4's fields")
     parts += _chapter4(out / "chapter4")
-    parts += _chapter5(out / "chapter5", *(sweep(n) for n in chapter5))
+    matrix, *others = (sweep(n) for n in chapter5)
+    parts += _chapter5(out / "chapter5", matrix, *others)
+    parts += _profiles(out / "profiles.md", matrix, sweep("thesis_path"))
     summary = out / "summary.md"
     summary.write_text("\n".join(parts), encoding="utf-8")
     return summary
@@ -88,6 +90,29 @@ def _cases(result: CampaignResult) -> list[tuple[dict[str, Any], pd.DataFrame]]:
     """(settings, results) of every case of a finished campaign."""
     return [(case.settings, pd.read_csv(result.out_dir / "cases" / case.id / "results.csv"))
             for case in result.campaign.cases]
+
+
+def _guidance_values(result: CampaignResult, settings: dict[str, Any]) -> dict[str, Any]:
+    """The guidance's parameter values in a case: the wiring's, then the case's settings."""
+    return {**result.campaign.wiring.components["guidance"].parameters,
+            **{key.split(".", 1)[1]: value for key, value in settings.items() if key.startswith("guidance.")}}
+
+
+def _profiles(path: Path, matrix: CampaignResult, variants: CampaignResult) -> list[str]:
+    """profiles.md, the guidance profiles side by side (components/mission/profiles.py), and its link."""
+    from ..mission.profiles import planned_corner, profiles_markdown
+    from ..slaves.guidance import guidance_parameters
+
+    def named(result: CampaignResult) -> list[tuple[str, dict[str, Any], dict[str, float]]]:
+        return [(case.name, settings, errors) for case, (settings, errors) in zip(result.campaign.cases, _docking(result))]
+
+    cases = named(variants)
+    corners = {name.split("_", 1)[0]: planned_corner(guidance_parameters(_guidance_values(variants, settings)),
+                                                     [float(settings[f"plant.{k}0"]) for k in "xyz"])
+               for name, settings, _ in cases if name.endswith("_test1")}
+    path.write_text(profiles_markdown(named(matrix), cases, corners), encoding="utf-8")
+    return ["## Guidance profiles `tuned` and `thesis`\n",
+            f"Both profiles side by side, and why the thesis path misses from off the axis: [{path.name}]({path.name}).\n"]
 
 
 def _links(paths: list[Path], base: Path) -> str:
@@ -189,9 +214,8 @@ def _chapter5(out: Path, matrix: CampaignResult, currents: CampaignResult, laws:
         key = (guidance_profile(settings), str(settings["guidance.speed_profile"]))
         if key not in drawn:  # test 1 of each profile, like the thesis's figures
             drawn.add(key)
-            values = {**matrix.campaign.wiring.components["guidance"].parameters,
-                      **{key.split(".", 1)[1]: value for key, value in settings.items() if key.startswith("guidance.")}}
-            figures += draw_docking(frame, guidance_parameters(values), out / f"test1_{key[0]}_{key[1]}")
+            figures += draw_docking(frame, guidance_parameters(_guidance_values(matrix, settings)),
+                                    out / f"test1_{key[0]}_{key[1]}")
     current_rows = []
     for settings, e in _docking(currents):
         north, east = float(settings.get("plant.current_north", 0.0)), float(settings.get("plant.current_east", 0.0))

@@ -163,6 +163,21 @@ def build_c_fault(out: Path) -> Path:
     return compile_c_fmu(C_SOURCES / "fault.c", "CFault", _FAULT_MODEL_DESCRIPTION, out)
 
 
+# Two sampled C gains (build_c_gain(..., sampled=True)) in a loop: a second of a system with no AUV in it.
+GAIN_LOOP = """
+    connections = ["a.y -> b.u", "b.y -> a.u"]
+    [experiment]
+    stop = 1.0
+    step = 0.1
+    [components.a]
+    fmu = "CSampledGain.fmu"
+    [components.b]
+    fmu = "CSampledGain.fmu"
+    [components.a.parameters]
+    k = 0.5
+"""
+
+
 def write_wiring(path: Path, text: str) -> Path:
     path.write_text(textwrap.dedent(text))
     return path

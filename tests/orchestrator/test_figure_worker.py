@@ -9,27 +9,14 @@ import pytest
 
 from auv_cosim.orchestrator import figure_worker, load_wiring, prepare, run
 from auv_cosim.orchestrator.figure_worker import FigureWorker, draw_figures
-from tests.support import build_c_gain, run_cli, write_wiring
-
-_LOOP = """
-    connections = ["a.y -> b.u", "b.y -> a.u"]
-    [experiment]
-    stop = 1.0
-    step = 0.1
-    [components.a]
-    fmu = "CSampledGain.fmu"
-    [components.b]
-    fmu = "CSampledGain.fmu"
-    [components.a.parameters]
-    k = 0.5
-"""
+from tests.support import GAIN_LOOP, build_c_gain, run_cli, write_wiring
 
 
 @pytest.fixture()
 def finished_run(tmp_path, monkeypatch):
     monkeypatch.setattr(figure_worker, "_core_to_spare", lambda: True)  # a worker however busy the machine
     build_c_gain(tmp_path, sampled=True)
-    wiring = load_wiring(write_wiring(tmp_path / "loop.toml", _LOOP))
+    wiring = load_wiring(write_wiring(tmp_path / "loop.toml", GAIN_LOOP))
     result = run(wiring, tmp_path / "run", say=lambda text: None)
     return result.csv, prepare(wiring), tmp_path
 
@@ -56,7 +43,7 @@ def test_a_worker_that_died_leaves_the_figures_to_the_master(finished_run):
 
 def test_an_error_in_the_worker_is_the_masters_one_line(tmp_path):
     build_c_gain(tmp_path, sampled=True)
-    wiring = write_wiring(tmp_path / "loop.toml", _LOOP + '    [output]\n    figures = "docking"\n')
+    wiring = write_wiring(tmp_path / "loop.toml", GAIN_LOOP + '    [output]\n    figures = "docking"\n')
     done = run_cli("run", str(wiring), "-o", str(tmp_path / "out"))
     assert done.returncode == 2, done.stderr
     assert done.stderr.strip().splitlines()[-1] == (

@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 from auv_cosim.orchestrator import plugins
-from tests.support import build_c_gain, write_wiring
+from tests.support import GAIN_LOOP, build_c_gain, write_wiring
 
 _PROBE = """
 import sys
@@ -21,18 +21,7 @@ print("loaded", ",".join(loaded) or "-")
 
 def test_a_run_of_c_fmus_imports_no_module_of_the_auv_application(tmp_path):
     build_c_gain(tmp_path, sampled=True)
-    wiring = write_wiring(tmp_path / "loop.toml", """
-        connections = ["a.y -> b.u", "b.y -> a.u"]
-        [experiment]
-        stop = 1.0
-        step = 0.1
-        [components.a]
-        fmu = "CSampledGain.fmu"
-        [components.b]
-        fmu = "CSampledGain.fmu"
-        [components.a.parameters]
-        k = 0.5
-    """)
+    wiring = write_wiring(tmp_path / "loop.toml", GAIN_LOOP)
     done = subprocess.run([sys.executable, "-c", _PROBE, "run", str(wiring), "-o", str(tmp_path / "out"), "-q"],
                           capture_output=True, text=True, timeout=120)
     assert "status 0" in done.stdout, done.stderr

@@ -117,16 +117,16 @@ class CsvObserver:
             self._flush()
 
     def _format_block(self) -> None:
-        """The rows observed since the last block, as text in the pending writes."""
-        block, width = self._block, self._width
+        """The rows observed since the last block, as text in the pending writes. The block is taken
+        away first, so that a signal's handler that finishes the run meanwhile formats no row twice."""
+        block, self._block, width = self._block, [], self._width
         rows = len(block) // width
         del block[rows * width:]  # a row begun when a signal's handler finishes the run is not one
         times = block[::width]
-        self._times += times
         block[::width] = map(grid_text, times)
+        self._times += times
         text = self._block_format if rows == self.BLOCK else self._row_format * rows
         self._pending.append(text % tuple(block))
-        block.clear()
 
     def _flush(self) -> None:
         if self._block:

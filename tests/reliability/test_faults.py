@@ -254,3 +254,22 @@ def test_the_csv_holds_every_row_whatever_the_flush_moment(tmp_path, flush_secon
     assert (tmp_path / "results.csv").read_text().splitlines() == ["time,a.y"] + [
         f"{float(f'{0.1 * k:.15g}')!r},{float(k)!r}" for k in range(rows)]
     assert observer.written_until == 0.1 * (rows - 1)
+
+
+def test_a_run_finished_while_a_row_is_being_logged_keeps_the_whole_rows(tmp_path):
+    """A second stop signal's handler finishes the CSV at any moment of the master's work
+    (orchestrator/stopping.py), here in the middle of taking a row's values."""
+    from auv_cosim.orchestrator.observers import CsvObserver
+
+    observer = CsvObserver(tmp_path / "results.csv")
+    observer.start(["a.y", "a.z"])
+    for k in range(3):
+        observer.observe(0.1 * k, [1.0, 2.0])
+
+    def values_of_a_row_cut_by_the_handler():
+        observer.finish()
+        yield from (3.0, 4.0)
+
+    observer.observe(0.3, values_of_a_row_cut_by_the_handler())
+    assert (tmp_path / "results.csv").read_text().splitlines() == ["time,a.y,a.z", "0.0,1.0,2.0", "0.1,1.0,2.0",
+                                                                     "0.2,1.0,2.0"]

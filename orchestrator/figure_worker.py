@@ -5,12 +5,12 @@ as much as the docking mission itself. A run that will draw figures therefore st
 worker first. It imports them on the machine's other core while the master steps the FMUs;
 once the run is over it draws the master's plots (`plots.plot_results`) and the wiring's figure
 set (`plots.plot_figure_set`), each in a process of its own forked from it. That pays only
-with a core to spare (two cores or more and a load average that leaves one free): on a busy
-machine the run draws its figures itself, as before, since there the worker's own start-up
-only adds to the run (measured at a load of 5 on 2 cores: 11.4 s against 9.8 s). The files,
-their order and an error in drawing them (one line, or a traceback with --debug) are those of
-drawing them in the master's process, which is also what happens if the worker cannot start
-or dies.
+with a core to spare (two cores or more, nothing else running on the second one, and a load
+average under cores - 0.5): on a busy machine the run draws its figures itself, as before,
+since there the worker's own start-up only adds to the run (measured at a load of 5 on 2
+cores: 11.4 s against 9.8 s). The files, their order and an error in drawing them (one line,
+or a traceback with --debug) are those of drawing them in the master's process, which is also
+what happens if the worker cannot start or dies.
 """
 
 from __future__ import annotations
@@ -101,11 +101,24 @@ def draw_figures(csv: Path, system: System, out_dir: Path, figure_set: str | Non
 
 
 def _core_to_spare() -> bool:
-    """Whether a second process would get a core of its own: two or more cores, and a load average
-    (the last minute's runnable processes, this one included) that leaves one free. On a machine
-    already busy, a worker's own start-up (0.3 s of CPU) only adds to the run."""
+    """Whether a second process would get a core of its own: two cores or more, no other process
+    running right now on the other one (Linux: /proc/stat) and a load average (last minute) under
+    cores - 0.5. On a machine already busy the worker's own start-up (0.3 s of CPU) only adds to
+    the run."""
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-    return cores > 1 and os.getloadavg()[0] <= cores - 1
+    return cores > 1 and os.getloadavg()[0] < cores - 0.5 and _others_running() < cores - 1
+
+
+def _others_running() -> int:
+    """Processes running or ready to run now besides this one (0 where the system does not say)."""
+    try:
+        with open("/proc/stat", encoding="ascii") as stat:
+            for line in stat:
+                if line.startswith("procs_running "):
+                    return int(line.split()[1]) - 1
+    except OSError:
+        pass
+    return 0
 
 
 def _in_parallel(tasks: list[Callable[[], Any]]) -> list[Any]:

@@ -100,17 +100,18 @@ def _guidance_values(result: CampaignResult, settings: dict[str, Any]) -> dict[s
 
 def _profiles(path: Path, matrix: CampaignResult, variants: CampaignResult) -> list[str]:
     """profiles.md, the guidance profiles side by side (components/mission/profiles.py), and its link."""
-    from ..mission.profiles import planned_corner, profiles_markdown
+    from ..mission.profiles import planned_corner, profiles_markdown, thesis_base
     from ..slaves.guidance import guidance_parameters
 
     def named(result: CampaignResult) -> list[tuple[str, dict[str, Any], dict[str, float]]]:
         return [(case.name, settings, errors) for case, (settings, errors) in zip(result.campaign.cases, _docking(result))]
 
-    cases = named(variants)
+    matrix_cases, cases = named(matrix), named(variants)
+    # both campaigns fly examples/docking.toml, so either gives the wiring's guidance parameters
     corners = {name.split("_", 1)[0]: planned_corner(guidance_parameters(_guidance_values(variants, settings)),
                                                      [float(settings[f"plant.{k}0"]) for k in "xyz"])
-               for name, settings, _ in cases if name.endswith("_test1")}
-    path.write_text(profiles_markdown(named(matrix), cases, corners), encoding="utf-8")
+               for name, settings, _ in thesis_base(matrix_cases) + cases if name.endswith("_test1")}
+    path.write_text(profiles_markdown(matrix_cases, cases, corners), encoding="utf-8")
     return ["## Guidance profiles `tuned` and `thesis`\n",
             f"Both profiles side by side, and why the thesis path misses from off the axis: [{path.name}]({path.name}).\n"]
 

@@ -107,9 +107,17 @@ def variants_table(cases: Sequence[Case], corners: Mapping[str, tuple[float, flo
                      f"test 1: corner (deg per {CORNER_SPAN:g} m)", "test 1: corner before the end (m)"], rows)
 
 
+def thesis_base(matrix: Sequence[Case]) -> list[Case]:
+    """The matrix's `thesis` runs from tests 1-8 at constant speed, renamed base_test1 ... base_test8: the
+    variant "base" of thesis_path.toml, which does not run them again."""
+    return [(f"base_{name.split()[0]}", settings, errors) for name, settings, errors in matrix
+            if settings.get("guidance.profile") == "thesis" and settings["guidance.speed_profile"] == "constant"
+            and not name.startswith("test9")]
+
+
 def profiles_markdown(matrix: Sequence[Case], path_cases: Sequence[Case],
                       corners: Mapping[str, tuple[float, float]]) -> str:
-    """The whole of profiles.md."""
+    """The whole of profiles.md, from the cases of docking_matrix.toml and thesis_path.toml."""
     defaults = [case for case in path_cases if case[0].startswith("default_")]
     return "\n".join([
         "# Guidance profiles `tuned` and `thesis` through the FMUs\n",
@@ -125,5 +133,5 @@ def profiles_markdown(matrix: Sequence[Case], path_cases: Sequence[Case],
         "changed at a time: the maxima of the absolute values over the 8 tests. The corner is the largest "
         f"heading change of test 1's planned path between two legs that start at most {CORNER_SPAN:g} m apart, and how far "
         "before the path's end it is.\n",
-        variants_table(path_cases, corners),
+        variants_table(thesis_base(matrix) + list(path_cases), corners),
     ])

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from auv_cosim.components.mission.profiles import corner, profiles_table, variants_table
+from auv_cosim.components.mission.profiles import corner, profiles_table, thesis_base, variants_table
 
 
 def _errors(lateral, dpsi, time=100.0, rms=50.0):
@@ -56,3 +56,12 @@ def test_variants_table_groups_by_case_prefix_in_metres():
     assert base[2:5] == ["26.9200", "52.5000", "269.2000"] and base[-2:] == ["85.4000", "39.6000 |"]
     assert _row(table, "wide")[-2:] == ["-", "- |"]
     assert "default" not in table
+
+
+def test_the_base_variant_is_the_matrix_thesis_runs_at_constant_speed_without_test_9():
+    thesis = {"guidance.profile": "thesis", "guidance.speed_profile": "constant"}
+    matrix = [("test1 thesis constant", thesis, _errors(11.0, 52.0)),
+              ("test9 thesis constant", thesis, _errors(0.0, 0.0)),
+              ("test1 thesis converging", {**thesis, "guidance.speed_profile": "converging"}, _errors(7.0, 44.0)),
+              ("test1 tuned constant", {"guidance.speed_profile": "constant"}, _errors(0.1, 0.0))]
+    assert [name for name, _, _ in thesis_base(matrix)] == ["base_test1"]

@@ -30,6 +30,12 @@ VARIANTS = {
     "step025": "planning step 0.25 m",
     "wide": "nodes (-250, -+250), Delta_s 400 m, starts 660 m out",
 }
+# thesis_path.toml's single differences changed back by a parameter (docs/guidance.md's rows 3 and 7)
+DIFFERENCES = {
+    "turn2": "3: `tuned`, smoothing off (`turn_radius` 2 m)",
+    "ilos041": "7: `thesis`, `integral_gain` 0.41",
+    "ilos0": "7: `tuned`, `integral_gain` 0",
+}
 SPEED_NAMES = {"constant": "1.3 m/s", "converging": "1.3 -> 0.5 m/s"}
 # a heading change is measured over this much path: two 5 m waypoint legs
 CORNER_SPAN = 10.0
@@ -107,6 +113,28 @@ def variants_table(cases: Sequence[Case], corners: Mapping[str, tuple[float, flo
                      f"test 1: corner (deg per {CORNER_SPAN:g} m)", "test 1: corner before the end (m)"], rows)
 
 
+def differences_table(matrix: Sequence[Case], path_cases: Sequence[Case]) -> str:
+    """Tests 1 and 2 at 1.3 m/s and the default start, for each profile and each difference of
+    ``DIFFERENCES``; NaN where a run is missing."""
+    runs: dict[str, dict[str, Mapping[str, float]]] = {"`tuned`": {}, "`thesis`": {}}
+    for name, settings, e in matrix:
+        test = name.split()[0]
+        if test in ("test1", "test2") and settings["guidance.speed_profile"] == "constant":
+            runs[f"`{settings.get('guidance.profile', 'tuned')}`"][test] = e
+    for name, _, e in path_cases:
+        prefix, _, start = name.partition("_")
+        if prefix == "default":
+            runs.setdefault(f"`{start}`", {})["default"] = e
+        elif prefix in DIFFERENCES:
+            runs.setdefault(DIFFERENCES[prefix], {})[start] = e
+    cells = (("test1", "lateral"), ("test1", "dpsi"), ("test2", "lateral"), ("test2", "dpsi"), ("default", "time"))
+    rows = [[run, *(starts[s][k] if s in starts else math.nan for s, k in cells),
+             starts["default"]["rms_track"] / 100.0 if "default" in starts else math.nan]
+            for run, starts in runs.items()]
+    return markdown(["row: run", "test 1: lateral (cm)", "test 1: dpsi (deg)", "test 2: lateral (cm)",
+                     "test 2: dpsi (deg)", "default: arrival (s)", "default: RMS track error (m)"], rows)
+
+
 def thesis_base(matrix: Sequence[Case]) -> list[Case]:
     """The matrix's `thesis` runs from tests 1-8 at constant speed, renamed base_test1 ... base_test8: the
     variant "base" of thesis_path.toml, which does not run them again."""
@@ -134,4 +162,9 @@ def profiles_markdown(matrix: Sequence[Case], path_cases: Sequence[Case],
         f"heading change of test 1's planned path between two legs that start at most {CORNER_SPAN:g} m apart, and how far "
         "before the path's end it is.\n",
         variants_table(thesis_base(matrix) + list(path_cases), corners),
+        "## Single differences changed back by a parameter\n",
+        "Rows 3 and 7 of docs/guidance.md's \"effect of each difference alone\": each profile, then one "
+        "parameter changed (examples/campaigns/thesis_path.toml), from tests 1 and 2 at 1.3 m/s and from the "
+        "default start. Signed errors, at that profile's docking plane.\n",
+        differences_table(matrix, path_cases),
     ])

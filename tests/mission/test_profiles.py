@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 
-from auv_cosim.components.mission.profiles import corner, profiles_table, thesis_base, variants_table
+from auv_cosim.components.mission.profiles import (corner, differences_table, profiles_table, thesis_base,
+                                                 variants_table)
 
 
 def _errors(lateral, dpsi, time=100.0, rms=50.0):
@@ -65,3 +66,17 @@ def test_the_base_variant_is_the_matrix_thesis_runs_at_constant_speed_without_te
               ("test1 thesis converging", {**thesis, "guidance.speed_profile": "converging"}, _errors(7.0, 44.0)),
               ("test1 tuned constant", {"guidance.speed_profile": "constant"}, _errors(0.1, 0.0))]
     assert [name for name, _, _ in thesis_base(matrix)] == ["base_test1"]
+
+
+def test_differences_table_sets_each_parameter_run_beside_its_profile():
+    constant = {"guidance.speed_profile": "constant"}
+    matrix = [("test1 tuned constant", constant, _errors(-0.156, -0.001)),
+              ("test2 tuned converging", {"guidance.speed_profile": "converging"}, _errors(9.0, 9.0))]
+    cases = [("default_tuned", {}, _errors(0.0, 0.0, time=712.3, rms=11.26)),
+             ("ilos0_test1", {}, _errors(-0.005, 0.0)), ("ilos0_default", {}, _errors(0.0, 0.0, time=711.1))]
+    table = differences_table(matrix, cases)
+    tuned = _row(table, "`tuned`")
+    # test 2 ran only at the converging speed: missing, not taken from it
+    assert tuned[1:4] == ["-0.1560", "-0.0010", "-"] and tuned[-2:] == ["712.3000", "0.1126 |"]
+    assert _row(table, "7: `tuned`, `integral_gain` 0")[1] == "-0.0050"
+    assert _row(table, "`thesis`")[1:3] == ["-", "-"]

@@ -7,8 +7,8 @@ once the run is over it draws the master's plots (`plots.plot_results`) and the 
 set (`plots.plot_figure_set`), each in a process of its own forked from it. That pays only
 with a core to spare (two cores or more, nothing else running on the second one, and a load
 average under cores - 0.5): on a busy machine the run draws its figures itself, as before,
-since there the worker's own start-up only adds to the run (measured at a load of 5 on 2
-cores: 11.4 s against 9.8 s). The files, their order and an error in drawing them (one line,
+since there the worker's own start-up (0.2-0.3 s of CPU) buys nothing (at a load of 2.6-3.2
+on 2 cores, best of 3: 4.85 s with the worker, 4.91 s without). The files, their order and an error in drawing them (one line,
 or a traceback with --debug) are those of drawing them in the master's process, which is also
 what happens if the worker cannot start or dies.
 """

@@ -5,8 +5,8 @@ as much as the docking mission itself. A run that will draw figures therefore st
 worker first. It imports them on the machine's other core while the master steps the FMUs;
 once the run is over it draws the master's plots (`plots.plot_results`) and the wiring's figure
 set (`plots.plot_figure_set`), each in a process of its own forked from it. That pays only
-with a core to spare (two cores or more, nothing else running on the second one, and a load
-average under cores - 0.5): on a busy machine the run draws its figures itself, as before,
+with a core to spare (two cores or more, a load average under cores - 0.5 and no more than
+cores - 1 other processes running): on a busy machine the run draws its figures itself, as before,
 since there the worker's own start-up (0.2-0.3 s of CPU) buys nothing (at a load of 2.6-3.2
 on 2 cores, best of 3: 4.85 s with the worker, 4.91 s without). The files, their order and an error in drawing them (one line,
 or a traceback with --debug) are those of drawing them in the master's process, which is also
@@ -101,12 +101,12 @@ def draw_figures(csv: Path, system: System, out_dir: Path, figure_set: str | Non
 
 
 def _core_to_spare() -> bool:
-    """Whether a second process would get a core of its own: two cores or more, no other process
-    running right now on the other one (Linux: /proc/stat) and a load average (last minute) under
-    cores - 0.5. On a machine already busy the worker's own start-up (0.3 s of CPU) only adds to
-    the run."""
+    """Whether a second process would get a core of its own: two cores or more, a load average
+    (last minute) under cores - 0.5, and at most cores - 1 other processes running right now
+    (Linux: /proc/stat; on a quiet machine a kernel thread is often one of them). On a machine
+    already busy the worker's own start-up (0.2-0.3 s of CPU) buys nothing."""
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-    return cores > 1 and os.getloadavg()[0] < cores - 0.5 and _others_running() < cores - 1
+    return cores > 1 and os.getloadavg()[0] < cores - 0.5 and _others_running() <= cores - 1
 
 
 def _others_running() -> int:

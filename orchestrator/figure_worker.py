@@ -188,3 +188,6 @@ def _serve(reply_fd: int, figure_set: str) -> None:
 
 if __name__ == "__main__":
     _serve(int(sys.argv[1]), sys.argv[2])
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)  # the figures are written: tearing down matplotlib and pandas took 0.1-0.2 s the master waited for

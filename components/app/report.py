@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -37,9 +37,11 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
     report.set_defaults(handler=_report)
 
 
-# chapter 3's three, then chapter 5's: the matrix, the currents, the laws
+# chapter 3's three, then chapter 5's: the matrix, the currents, the laws, the matrix on wide nodes
 CAMPAIGNS = ("controller_study", "controller_switching", "coefficient_study", "docking_matrix", "docking_currents",
-             "docking_laws", "thesis_path")
+             "docking_laws", "docking_wide", "thesis_path")
+# how the tables name docking_wide.toml's rows: our geometry, not the thesis's (it prints none)
+WIDE_NODES = "wide nodes (ours)"
 
 
 def _report(args: argparse.Namespace) -> int:
@@ -74,7 +76,7 @@ def build_report(out: Path, workers: int | None = None, runs: Path | None = None
              "Every number below comes from a co-simulation of our FMUs (AuvPlant, AuvController, AuvGuidance) "
              "by the auv-cosim master; the campaign files are in examples/campaigns/. The thesis's numbers are "
              "copied from its figures and tables. Regenerate with `auv-cosim report OUTDIR`.\n"]
-    chapter3, chapter5 = CAMPAIGNS[:3], CAMPAIGNS[3:6]
+    chapter3, chapter5 = CAMPAIGNS[:3], CAMPAIGNS[3:7]
     parts += _chapter3(out / "chapter3", [sweep(n) for n in chapter3])
     say(f"[{next(stages)}/{total}] chapter 4's fields")
     parts += _chapter4(out / "chapter4")
@@ -181,26 +183,53 @@ def guidance_profile(settings: dict[str, Any]) -> str:
     return str(settings.get("guidance.profile", "tuned"))
 
 
-def docking_sections(matrix: list[tuple[dict[str, Any], dict[str, float]]]) -> list[str]:
-    """The like-for-like tables of the docking matrix: the maxima of each guidance profile and speed
-    profile beside the thesis's, then per profile the tests at the dock and upstream."""
+Docking = Sequence[tuple[dict[str, Any], dict[str, float]]]
+
+
+def docking_sections(matrix: Docking, wide: Docking = ()) -> list[str]:
+    """The like-for-like tables of the docking matrix, and of its runs on our wide node geometry
+    (docking_wide.toml): the maxima of each guidance profile and speed profile beside the thesis's,
+    then per profile the tests at the dock and upstream."""
     from ..mission.tables import SPEEDS, TABLE_NUMBERS, docking_table, maxima_table, upstream_table
 
     results: dict[tuple[str, str], list[dict[str, float]]] = {}
-    for settings, errors in matrix:
-        results.setdefault((guidance_profile(settings), str(settings["guidance.speed_profile"])), []).append(errors)
-    results = dict(sorted(results.items(), key=lambda item: (item[0][0] != "thesis", item[0])))
+    for cases, geometry in ((matrix, ""), (wide, f", {WIDE_NODES}")):
+        for settings, errors in cases:
+            source = f"`{guidance_profile(settings)}`{geometry}"
+            results.setdefault((source, str(settings["guidance.speed_profile"])), []).append(errors)
+    results = dict(sorted(results.items(), key=lambda item: (not item[0][0].startswith("`thesis`"), item[0])))
     parts = ["### Maxima over the 9 tests, beside the thesis's\n", maxima_table(results)]
-    for (profile, speed), tests in results.items():
-        parts += [f"### Guidance profile `{profile}`, {SPEEDS[speed]}: at the dock (thesis Table "
+    for (source, speed), tests in results.items():
+        parts += [f"### Guidance profile {source}, {SPEEDS[speed]}: at the dock (thesis Table "
                   f"{TABLE_NUMBERS[speed]})\n",
                   docking_table(tests, speed),
-                  f"### Guidance profile `{profile}`, {SPEEDS[speed]}: upstream and along the path\n",
+                  f"### Guidance profile {source}, {SPEEDS[speed]}: upstream and along the path\n",
                   upstream_table(tests)]
     return parts
 
 
-def _chapter5(out: Path, matrix: CampaignResult, currents: CampaignResult, laws: CampaignResult) -> list[str]:
+def _wide_note(wide: CampaignResult) -> str:
+    """What the rows on docking_wide.toml's nodes are, with the geometry of its test 1 computed."""
+    from ..guidance.geometry import DockingGeometry
+    from ..mission.profiles import planned_corner
+    from ..slaves.guidance import guidance_parameters
+
+    settings = wide.campaign.cases[0].settings
+    params = guidance_parameters(_guidance_values(wide, settings))
+    start = [float(settings[f"plant.{k}0"]) for k in "xyz"]
+    angle, before_end = planned_corner(params, start)
+    region = DockingGeometry.from_nodes(params.node1, params.node2, params.node3).region_radius
+    return (f"The rows `thesis`, {WIDE_NODES} fly the same starts and profile with the sensor nodes N1, N2 at "
+            f"({params.node1[0]:g}, {params.node1[1]:g}) and ({params.node2[0]:g}, {params.node2[1]:g}) and a "
+            f"switching period Delta_s of {params.switch_length:g} m (examples/campaigns/docking_wide.toml): a "
+            f"geometry of ours, not the thesis's, which prints none. Its docking region is 2D = {region:.0f} m, so "
+            f"the starts stay inside it, and test 1's path turns onto the axis ({angle:.0f} deg) {before_end:.0f} m "
+            "before its end, where on docking_matrix.toml's nodes the turn comes too late to settle (docs/guidance.md, "
+            "\"Why the thesis path misses\").")
+
+
+def _chapter5(out: Path, matrix: CampaignResult, currents: CampaignResult, laws: CampaignResult,
+              wide: CampaignResult) -> list[str]:
     from ..controller.table import markdown
     from ..mission.arrival import UPSTREAM_PLANES
     from ..mission.figures import draw_docking
@@ -241,8 +270,8 @@ def _chapter5(out: Path, matrix: CampaignResult, currents: CampaignResult, laws:
         "flies chapter 4's path without our run-in and smoothing, by plain LOS; `tuned` is our default "
         "(docs/guidance.md). The 9 starts are ours, not the thesis's (it does not print its own): 490 m from the dock, "
         "inside the docking region, 10 and 20 deg either side of the approach axis at 10 m and 30 m depth (4 "
-        "mirrored pairs) and one on the axis (examples/campaigns/docking_matrix.toml).\n",
-        *docking_sections(_docking(matrix)),
+        "mirrored pairs) and one on the axis (examples/campaigns/docking_matrix.toml). " + _wide_note(wide) + "\n",
+        *docking_sections(_docking(matrix), _docking(wide)),
         "### Ocean current of 0.2 m/s from 8 directions (test 1's start, constant speed, `tuned`; not in the "
         "thesis)\n",
         "With a cross current the vehicle crabs: its heading differs from the axis by asin(0.2/1.3) = 8.8 deg "

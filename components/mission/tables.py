@@ -72,9 +72,9 @@ def upstream_table(tests: Sequence[Errors]) -> str:
 
 
 def maxima_table(results: Mapping[tuple[str, str], Sequence[Errors]]) -> str:
-    """Per speed profile, the thesis's maxima over its 9 tests, then ours per guidance profile (the keys
-    of ``results`` are (guidance profile, speed profile)): at the dock, at the upstream planes, and the
-    largest RMS track error."""
+    """Per speed profile, the thesis's maxima over its 9 tests, then ours per source (the keys of
+    ``results`` are (our source as a Markdown label, e.g. "`thesis`", speed profile)): at the dock, at
+    the upstream planes, and the largest RMS track error."""
     planes = sorted(UPSTREAM_PLANES, reverse=True)
     upstream = [f"at{d:g}.{k}" for d in planes for k in ("lateral", "dpsi")]
     header = ["speed", "source", *DOCK_HEADER,
@@ -84,8 +84,8 @@ def maxima_table(results: Mapping[tuple[str, str], Sequence[Errors]]) -> str:
         thesis = THESIS[speed][0]
         rows.append([label, f"thesis, Table {TABLE_NUMBERS[speed]}",
                      *(max(abs(t[k]) for t in thesis) for k in range(5)), *[None] * (len(upstream) + 1)])
-        for (profile, of_speed), tests in results.items():
+        for (source, of_speed), tests in results.items():
             if of_speed == speed:
-                rows.append([label, f"ours, `{profile}`",
+                rows.append([label, f"ours, {source}",
                              *(_max_abs(tests, k) for k in (*DOCK_KEYS, *upstream, "rms_track"))])
     return markdown(header, rows)

@@ -42,3 +42,21 @@ def test_the_section_has_the_maxima_first_then_per_profile_the_dock_and_upstream
     assert [line.split("|")[2].strip() for line in maxima[2:]] == [
         "thesis, Table 5.3", "ours, `thesis`", "ours, `tuned`", "thesis, Table 5.4", "ours, `thesis`", "ours, `tuned`"]
     assert maxima[3].split("|")[3].strip() == "0.7000" and maxima[4].split("|")[3].strip() == "0.1000"
+
+
+def test_the_wide_node_runs_are_rows_of_their_own_labelled_as_our_geometry_after_the_thesis_profile():
+    def case(profile: str, speed: str, lateral: float) -> tuple[dict, dict]:
+        errors = {c.removeprefix("docking."): lateral for c in DOCKING_METRIC.columns(True)}
+        return {"guidance.speed_profile": speed, "guidance.profile": profile}, errors
+
+    speeds = ("constant", "converging")
+    matrix = [case(p, s, x) for p, x in (("tuned", 0.1), ("thesis", 2692.0)) for s in speeds for _ in range(9)]
+    wide = [case("thesis", s, 0.2) for s in speeds for _ in range(9)]
+    parts = docking_sections(matrix, wide)
+    maxima = [line.split("|") for line in parts[1].splitlines()[2:]]
+    assert [(row[2].strip(), row[3].strip()) for row in maxima] == [
+        ("thesis, Table 5.3", "0.8590"), ("ours, `thesis`", "2692.0000"),
+        ("ours, `thesis`, wide nodes (ours)", "0.2000"), ("ours, `tuned`", "0.1000"),
+        ("thesis, Table 5.4", "0.8090"), ("ours, `thesis`", "2692.0000"),
+        ("ours, `thesis`, wide nodes (ours)", "0.2000"), ("ours, `tuned`", "0.1000")]
+    assert "### Guidance profile `thesis`, wide nodes (ours), 1.3 -> 0.5 m/s: at the dock (thesis Table 5.4)\n" in parts

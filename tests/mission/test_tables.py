@@ -40,8 +40,8 @@ def test_the_upstream_table_gives_the_farther_plane_first_and_the_rms_track_erro
 
 
 def test_the_maxima_put_the_thesis_first_then_each_guidance_profile_per_speed_profile():
-    results = {("thesis", "constant"): [errors(0.9, 2.0)] * 9, ("tuned", "constant"): [errors(-0.16, 0.002)] * 9,
-               ("thesis", "converging"): [errors(0.8, 3.0)] * 9}
+    results = {("`thesis`", "constant"): [errors(0.9, 2.0)] * 9, ("`tuned`", "constant"): [errors(-0.16, 0.002)] * 9,
+               ("`thesis`", "converging"): [errors(0.8, 3.0)] * 9}
     rows = [cells(line) for line in maxima_table(results).splitlines()[2:]]
     assert [r[:2] for r in rows] == [["constant 1.3 m/s", "thesis, Table 5.3"], ["constant 1.3 m/s", "ours, `thesis`"],
                                      ["constant 1.3 m/s", "ours, `tuned`"], ["1.3 -> 0.5 m/s", "thesis, Table 5.4"],

@@ -123,7 +123,7 @@ def draw_signal(ax: Any, time: Any, values: Any, name: str, meta: dict[str, Any]
             ax.set_yticks([0, 1], ["false", "true"])
             ax.set_ylim(-0.2, 1.2)
         else:
-            ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+            ax.yaxis.set_major_locator(MaxNLocator(integer=True, min_n_ticks=1))  # a constant: one tick, not 0.1 steps
             low, high = float(numbers.min()), float(numbers.max())
             ax.set_ylim(low - 0.5, high + 0.5)
     ax.set_ylabel(f"{name} [{unit}]" if unit and unit != "1" else name)

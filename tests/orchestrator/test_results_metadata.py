@@ -60,15 +60,17 @@ def test_our_angles_declare_degrees_as_their_display_unit(built_fmus):
 
 def test_plots_label_units_show_display_units_and_draw_discrete_signals_as_steps():
     time = pd.Series([0.0, 0.1, 0.2])
-    fig, (real, integer, boolean) = plt.subplots(3)
+    fig, (real, integer, boolean, constant) = plt.subplots(4)
     draw_signal(real, time, pd.Series([0.0, math.pi / 2, math.pi]), "psi",
                 {"type": "Real", "unit": "rad", "display_unit": {"name": "deg", "factor": 180 / math.pi, "offset": 0}})
     draw_signal(integer, time, pd.Series([0, 1, 1]), "phase", {"type": "Integer"})
     draw_signal(boolean, time, pd.Series([False, False, True]), "done", {"type": "Boolean"})
+    draw_signal(constant, time, pd.Series([0, 0, 0]), "plan_status", {"type": "Integer"})
     assert real.get_ylabel() == "psi [deg]"
     assert [round(y, 9) for y in real.lines[0].get_ydata()] == [0.0, 90.0, 180.0]
     assert integer.get_ylabel() == "phase" and integer.lines[0].get_drawstyle() == "steps-post"
     assert all(tick == int(tick) for tick in integer.get_yticks())
+    assert all(tick == int(tick) for tick in constant.get_yticks())  # one integer in view: not 0.1 steps
     assert [t.get_text() for t in boolean.get_yticklabels()] == ["false", "true"]
     plt.close(fig)
 

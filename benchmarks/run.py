@@ -537,9 +537,14 @@ def readme_block(m: dict, started: dict[str, str]) -> str:
             f"{min(v):.0f}-{max(v):.0f} us of CPU in {mode} mode" for mode, v in by_mode.items() if v) + ".")
     if m.get("campaign"):
         c = m["campaign"]
-        text.append(f"A campaign's per-case fixed overhead is {c.overhead:.3f} s of CPU with reused instances"
-                    + (f"; the 18-run docking matrix runs {c.speedup:.2f}x faster on two workers against a measured "
-                       f"cap of {c.cap:.2f}x" if c.walls else "") + ".")
+        if not c.walls:
+            workers = ""
+        elif speedup(c)[1] is None:
+            workers = "; the 2-worker speedup was not judged (above its measured cap: the load changed between them)"
+        else:
+            workers = f"; the 18-run docking matrix runs {c.speedup:.2f}x faster on two workers against a measured " \
+                      f"cap of {c.cap:.2f}x"
+        text.append(f"A campaign's per-case fixed overhead is {c.overhead:.3f} s of CPU with reused instances{workers}.")
     text.append("Every other number (FMU state, crash isolation) and the performance issue's targets, met or not, "
                 "are in [benchmarks/results.md](benchmarks/results.md).")
     return "\n".join([README_BEGIN, "", "\n".join(lines), "", "\n".join(text), "", README_END])

@@ -201,8 +201,9 @@ def _nesting(value: Any) -> int:
     return deepest
 
 
-def load_wiring(path: Path) -> Wiring:
+def load_wiring(path: Path | str) -> Wiring:
     """Parse and shape-check a wiring file; raises WiringError naming file and key."""
+    path = Path(path)
     return parse_wiring(read_toml(path, "wiring"), path)
 
 

@@ -52,6 +52,11 @@ def test_good_file_resolves_with_typed_parameters_and_default_log(test_fmus, tmp
     assert system.warnings == []
 
 
+def test_a_wiring_path_may_be_given_as_text(test_fmus, tmp_path):
+    path = write_wiring(tmp_path / "w.toml", system_text(test_fmus))
+    assert load_wiring(str(path)) == load_wiring(path)
+
+
 def test_bulk_connections_expand_to_same_named_variables(test_fmus, tmp_path):
     text = system_text(test_fmus, connections='[{ from = "int", to = "gain", variables = ["u", "y"] }]')
     wiring = load_wiring(write_wiring(tmp_path / "w.toml", text))

@@ -75,13 +75,15 @@ def docking_plane_crossing(t: Sequence[float], x: Sequence[float], y: Sequence[f
                            dock: Point, axis: Point, before: float = 0.0) -> Arrival | None:
     """The first crossing from behind of the plane normal to the axis ``before`` m short of the dock
     (0: the docking plane), or None if the vehicle never gets there."""
-    ax, ay, az = _unit(axis)
-    point = (dock[0] - before * ax, dock[1] - before * ay, dock[2] - before * az)
+    ax, ay, az = (float(a) for a in _unit(axis))  # plain floats, whatever the geometry's type
+    point = (float(dock[0]) - before * ax, float(dock[1]) - before * ay, float(dock[2]) - before * az)
     psi_axis, theta_axis = approach_angles((ax, ay, az))
 
-    previous = along_axis(x[0], y[0], z[0], point, (ax, ay, az))
+    px, py, pz = point
+    # along_axis for every sample, written out: a run has some 14,000 of them and a sweep measures 3 planes
+    along = [(xi - px) * ax + (yi - py) * ay + (zi - pz) * az for xi, yi, zi in zip(x, y, z)]
     for i in range(1, len(t)):
-        current = along_axis(x[i], y[i], z[i], point, (ax, ay, az))
+        previous, current = along[i - 1], along[i]
         if previous < 0.0 <= current:
             w = -previous / (current - previous)
 
@@ -94,7 +96,6 @@ def docking_plane_crossing(t: Sequence[float], x: Sequence[float], y: Sequence[f
             lateral_norm = math.hypot(lx, ly) or 1.0
             return Arrival(at(t), dx, dy, dz, (dx * lx + dy * ly) / lateral_norm, dz,
                            ssa(at(psi) - psi_axis), at(theta) - theta_axis, at(u))
-        previous = current
     return None
 
 

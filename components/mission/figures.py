@@ -82,7 +82,8 @@ def arrival_of(data: pd.DataFrame, target: DockingGeometry | DockingPlan, plant:
                before: float = 0.0) -> Arrival | None:
     """The errors of a run's results at the docking plane, through ``target.dock`` normal to
     ``target.axis``, or at the plane ``before`` m short of it."""
-    return docking_plane_crossing(*(data[f"{plant}.{v}"].to_numpy() if v != "time" else data["time"].to_numpy()
+    # plain floats: indexing a numpy array element by element costs several times more
+    return docking_plane_crossing(*(data[f"{plant}.{v}" if v != "time" else "time"].tolist()
                                     for v in ("time", "x", "y", "z", "psi", "theta", "u")),
                                   tuple(target.dock), tuple(target.axis), before)
 

@@ -20,6 +20,7 @@ from ..guidance.docking import plan_docking_path
 from ..guidance.params import GuidanceParams
 from ..guidance.polyline import arc_lengths
 from ..guidance.status import PlanStatus
+from .tables import max_abs
 
 Case = tuple[str, Mapping[str, Any], Mapping[str, float]]
 
@@ -67,7 +68,7 @@ def planned_corner(params: GuidanceParams, start: Sequence[float]) -> tuple[floa
 
 
 def _maxima(errors: Sequence[Mapping[str, float]], keys: Iterable[str]) -> list[float]:
-    return [max(abs(e[k]) for e in errors) for k in keys]
+    return [max_abs(errors, k) for k in keys]
 
 
 _COLUMNS = ("time", "lateral", "vertical", "dpsi", "dtheta", "rms_track")

@@ -37,9 +37,10 @@ def _values(errors: Errors, keys: Sequence[str]) -> list[float | None]:
     return [None if math.isnan(v) else v for v in values]
 
 
-def _max_abs(rows: Sequence[Errors], key: str) -> float | None:
+def max_abs(rows: Sequence[Errors], key: str) -> float:
+    """The largest |value| of ``key`` over the rows that measured it; NaN if none did (a table's "-")."""
     values = [abs(r[key]) for r in rows if not math.isnan(r[key])]
-    return max(values) if values else None
+    return max(values) if values else math.nan
 
 
 def _mean(rows: Sequence[Errors], key: str) -> float | None:
@@ -54,7 +55,7 @@ def docking_table(tests: Sequence[Errors], speed: str) -> str:
     header = ["test", *DOCK_HEADER, *(f"thesis {h.split(' ')[0]}" for h in DOCK_HEADER)]
     rows = [[i + 1, *_values(e, DOCK_KEYS), *thesis[i]] for i, e in enumerate(tests)]
     rows.append(["mean", *(_mean(tests, k) for k in DOCK_KEYS), *thesis_mean])
-    rows.append(["max abs", *(_max_abs(tests, k) for k in DOCK_KEYS),
+    rows.append(["max abs", *(max_abs(tests, k) for k in DOCK_KEYS),
                  *(max(abs(t[k]) for t in thesis) for k in range(5))])
     return markdown(header, rows)
 
@@ -67,7 +68,7 @@ def upstream_table(tests: Sequence[Errors]) -> str:
                                                                      "Δθ (deg)")), "RMS track (cm)"]
     keys = [f"at{d:g}.{k}" for d in planes for k in UPSTREAM_KEYS] + ["rms_track"]
     rows = [[i + 1, *_values(e, keys)] for i, e in enumerate(tests)]
-    rows.append(["max abs", *(_max_abs(tests, k) for k in keys)])
+    rows.append(["max abs", *(max_abs(tests, k) for k in keys)])
     return markdown(header, rows)
 
 
@@ -87,5 +88,5 @@ def maxima_table(results: Mapping[tuple[str, str], Sequence[Errors]]) -> str:
         for (source, of_speed), tests in results.items():
             if of_speed == speed:
                 rows.append([label, f"ours, {source}",
-                             *(_max_abs(tests, k) for k in (*DOCK_KEYS, *upstream, "rms_track"))])
+                             *(max_abs(tests, k) for k in (*DOCK_KEYS, *upstream, "rms_track"))])
     return markdown(header, rows)

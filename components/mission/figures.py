@@ -94,8 +94,10 @@ def draw_docking(data: pd.DataFrame, params: GuidanceParams, out_dir: Path, plan
     out_dir.mkdir(parents=True, exist_ok=True)
     geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
     track = data[[f"{plant}.x", f"{plant}.y", f"{plant}.z"]].to_numpy()
-    path = planned_path(params, tuple(track[0]))
-    arrival = arrival_of(data, docking_target(params, tuple(track[0])), plant)
+    target = docking_target(params, tuple(track[0]))
+    # under the thesis profile the target is the plan itself: not planned a second time
+    path = target.waypoints if isinstance(target, DockingPlan) else planned_path(params, tuple(track[0]))
+    arrival = arrival_of(data, target, plant)
     summary = title or _arrival_text(arrival)
     phase = data.get(f"{guidance}.phase")
     # after arrival the guidance holds the dock's attitude with u_d = 0: not a tracking error

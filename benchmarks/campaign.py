@@ -10,7 +10,7 @@ the guidance profile `tuned` alone (the file has 36 runs since its guidance-prof
   and its stepping loop. What remains is reading and checking the FMUs,
   instantiating or resetting them, the CSV's header and metadata, the metrics
   read back from the CSV and the case record. The first CASES cases run in a
-  new process, once on reused instances (orchestrator/pool.py) and once on
+  new process, once on reused instances (orchestrator/core/pool.py) and once on
   fresh ones; the first case, with the imports and first loads, is shown apart.
 - **1- and 2-worker wall times** of `run_campaign` (embedded Dask cluster,
   start-up included, no summary plot), and **the cap** from two plain Python
@@ -36,11 +36,11 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from state import ROOT, replace_section  # noqa: E402  (benchmarks/state.py, beside this script)
 
-from auv_cosim.orchestrator.algorithm import Master  # noqa: E402
+from auv_cosim.orchestrator.core.algorithm import Master  # noqa: E402
 from auv_cosim.orchestrator.campaign import Campaign, load_campaign, run_campaign  # noqa: E402
 from auv_cosim.orchestrator.campaign.case import CaseTask, run_case  # noqa: E402
-from auv_cosim.orchestrator.observers import CsvObserver  # noqa: E402
-from auv_cosim.orchestrator.pool import InstancePool  # noqa: E402
+from auv_cosim.orchestrator.results.observers import CsvObserver  # noqa: E402
+from auv_cosim.orchestrator.core.pool import InstancePool  # noqa: E402
 
 CAMPAIGN = ROOT / "examples" / "campaigns" / "docking_matrix.toml"
 HEADING = "## (h) Campaign: per-case overhead, 1 and 2 workers"

@@ -35,9 +35,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from auv_cosim.orchestrator import load_wiring, run, with_overrides  # noqa: E402
-from auv_cosim.orchestrator.fmu_import import Instance, extract_fmu, read_fmu  # noqa: E402
-from auv_cosim.orchestrator.isolation import IsolatedInstance  # noqa: E402
-from auv_cosim.orchestrator.observers import CsvObserver  # noqa: E402
+from auv_cosim.orchestrator.slaves.fmi2 import Instance
+from auv_cosim.orchestrator.slaves.archive import extract_fmu
+from auv_cosim.orchestrator.slaves.description import read_fmu  # noqa: E402
+from auv_cosim.orchestrator.slaves.isolation import IsolatedInstance  # noqa: E402
+from auv_cosim.orchestrator.results.observers import CsvObserver  # noqa: E402
 from state import section_main  # noqa: E402  (benchmarks/state.py, beside this script)
 from tests.support import FAULTS, build_c_fault, write_wiring  # noqa: E402
 

@@ -58,7 +58,9 @@ from auv_cosim.components.guidance import Guidance  # noqa: E402
 from auv_cosim.components.plant import AuvPlant, PlantParameters  # noqa: E402
 from auv_cosim.components.slaves.guidance import guidance_parameters  # noqa: E402
 from auv_cosim.orchestrator import load_wiring, run, with_overrides  # noqa: E402
-from auv_cosim.orchestrator.fmu_import import Instance, extract_fmu, read_fmu  # noqa: E402
+from auv_cosim.orchestrator.slaves.fmi2 import Instance
+from auv_cosim.orchestrator.slaves.archive import extract_fmu
+from auv_cosim.orchestrator.slaves.description import read_fmu  # noqa: E402
 from campaign import campaign_section, measure_campaign  # noqa: E402  (benchmarks/campaign.py, and so on)
 from isolation import section as isolation_section  # noqa: E402
 from sdre import HEADING as SDRE_HEADING, sdre_section  # noqa: E402

@@ -27,7 +27,9 @@ from typing import Callable
 import pandas as pd
 
 from auv_cosim.orchestrator import load_wiring, run, with_overrides
-from auv_cosim.orchestrator.fmu_import import Instance, extract_fmu, read_fmu
+from auv_cosim.orchestrator.slaves.fmi2 import Instance
+from auv_cosim.orchestrator.slaves.archive import extract_fmu
+from auv_cosim.orchestrator.slaves.description import read_fmu
 
 ROOT = Path(__file__).resolve().parents[1]
 WIRING = ROOT / "examples" / "docking.toml"

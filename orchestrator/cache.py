@@ -2,20 +2,17 @@
 
 One root, ``$AUVCOSIM_CACHE`` or ``~/.cache/auv-cosim`` (``$XDG_CACHE_HOME``
 honoured), with one folder per use: ``fmus/`` holds unpacked FMUs, named by
-their content (orchestrator/fmu_import.py), and an application may keep its
+their content (orchestrator/slaves/fmi2.py), and an application may keep its
 own beside it (the AUV toolkit's FMU builds live in ``built/``). Everything in
 it is rebuilt on demand, so cleaning it is always safe between runs.
 """
 
 from __future__ import annotations
 
-import argparse
 import os
-import shutil
 import time
 from pathlib import Path
 
-from .errors import UserError
 
 
 def cache_root() -> Path:
@@ -35,37 +32,3 @@ def entries() -> list[tuple[Path, int, float]]:
             files = [f for f in item.rglob("*") if f.is_file()] if item.is_dir() else [item]
             found.append((item, sum(f.stat().st_size for f in files), (now - item.stat().st_mtime) / 86400))
     return found
-
-
-def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
-    parser = subparsers.add_parser(
-        "cache", parents=[common], help="list or clean the cache of unpacked and built FMUs",
-        description=f"The cache ({cache_root()}, or $AUVCOSIM_CACHE) holds every FMU a run has unpacked, named by "
-                    "its content, and the FMUs built for the examples. Everything in it is rebuilt on demand.")
-    parser.add_argument("action", choices=("list", "clean"), help="list: each item with its size and age; "
-                                                                  "clean: remove items")
-    parser.add_argument("--older-than", type=float, metavar="DAYS",
-                        help="clean only items not used for this many days (default: all)")
-    parser.set_defaults(handler=_cache)
-
-
-def _cache(args: argparse.Namespace) -> int:
-    from .cli import EXIT_OK
-
-    if args.older_than is not None and not args.older_than >= 0:
-        raise UserError(f"--older-than {args.older_than:g}: give a number of days >= 0")
-    items = entries()
-    if args.action == "list":
-        for path, size, age in items:
-            print(f"{_megabytes(size):>9}  {age:6.1f} d  {path.relative_to(cache_root())}")
-        print(f"{len(items)} item(s), {_megabytes(sum(size for _, size, _ in items))} in {cache_root()}")
-        return EXIT_OK
-    doomed = [(path, size) for path, size, age in items if args.older_than is None or age >= args.older_than]
-    for path, _ in doomed:
-        shutil.rmtree(path) if path.is_dir() else path.unlink()
-    print(f"removed {len(doomed)} item(s), {_megabytes(sum(size for _, size in doomed))}, from {cache_root()}")
-    return EXIT_OK
-
-
-def _megabytes(size: int) -> str:
-    return f"{size / 1e6:.1f} MB"

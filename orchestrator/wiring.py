@@ -51,9 +51,9 @@ class Experiment:
     exchange: str = "consistent"
     initialization: str = "exchange"
     call_timeout: float | None = None  # s an isolated FMU's call may take (docs/reliability.md)
-    real_time: float | None = None  # pace the run: simulated s per wall-clock s (orchestrator/realtime.py)
+    real_time: float | None = None  # pace the run: simulated s per wall-clock s (orchestrator/core/realtime.py)
     fail_when: str = ""  # a Boolean output whose true value fails the run (e.g. a failed mission)
-    # algebraic loops (orchestrator/loops.py): change allowed per pass, relative to max(1, |value|)
+    # algebraic loops (orchestrator/core/loops.py): change allowed per pass, relative to max(1, |value|)
     loop_tolerance: float = 1e-10
     loop_iterations: int = 100  # passes per communication point
     loop_relaxation: str | float = "aitken"  # or a constant factor in (0, 2)
@@ -142,7 +142,7 @@ class Output:
 
 @dataclass(frozen=True)
 class Source:
-    """Signals that no FMU computes: a CSV time series or constants (orchestrator/sources.py)."""
+    """Signals that no FMU computes: a CSV time series or constants (orchestrator/slaves/sources.py)."""
 
     name: str
     csv: Path | None  # first column time, then one column per signal, `name [unit]` headers

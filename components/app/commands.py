@@ -7,7 +7,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from auv_cosim.orchestrator.cli import EXIT_FAILED, EXIT_OK
+from auv_cosim.orchestrator.exits import EXIT_FAILED, EXIT_OK
 from auv_cosim.orchestrator.errors import UserError
 
 
@@ -25,7 +25,7 @@ def register_build(sub: Any, common: argparse.ArgumentParser) -> None:
 def _build(args: argparse.Namespace) -> int:
     from fmpy.validation import validate_fmu
 
-    from auv_cosim.orchestrator.python_component import load_class
+    from auv_cosim.orchestrator.slaves.python_component import load_class
     from auv_cosim.orchestrator.wiring import parse_reference
 
     from ..fmi.build import build, build_class

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from auv_cosim.orchestrator.errors import UserError, with_article
-from auv_cosim.orchestrator.fmu_import import FmuInfo, Unit, read_fmu
+from auv_cosim.orchestrator.slaves.description import FmuInfo, Unit, read_fmu
 
 # the contracts' units as FMI 2.0 BaseUnits: exponents of (kg, m, s, A, K, mol, cd, rad) and factor to SI
 UNITS = {
@@ -176,7 +176,7 @@ def _unit_text(unit: str | None) -> str:
 # -- command line ------------------------------------------------------------------------
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
-    from auv_cosim.orchestrator.cli import json_option
+    from auv_cosim.orchestrator.jsonout import json_option
 
     parser = subparsers.add_parser(
         "check", parents=[common], help="check an FMU against the plant, controller or guidance contract",
@@ -193,7 +193,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 
 def _check(args: argparse.Namespace) -> int:
-    from auv_cosim.orchestrator.cli import EXIT_FAILED, EXIT_OK, print_json
+    from auv_cosim.orchestrator.exits import EXIT_FAILED, EXIT_OK
+    from auv_cosim.orchestrator.jsonout import print_json
 
     report = check_fmu(args.fmu, args.role)
     if args.json:

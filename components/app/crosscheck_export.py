@@ -17,8 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from auv_cosim.orchestrator import __version__
-from auv_cosim.orchestrator.cli import EXIT_OK
-from auv_cosim.orchestrator.crosscheck import TOOL, platform
+from auv_cosim.orchestrator.exits import EXIT_OK
+from auv_cosim.orchestrator.validation.crosscheck import TOOL, platform
 from auv_cosim.orchestrator.errors import UserError
 
 # the case each FMU is submitted with: the one that exercises most of its outputs

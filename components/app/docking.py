@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from auv_cosim.orchestrator.errors import UserError
-from auv_cosim.orchestrator.system import System, find_component, parameter_values
+from auv_cosim.orchestrator.core.system import System, find_component, parameter_values
 
 from ..mission.arrival import UPSTREAM_PLANES, Arrival
 

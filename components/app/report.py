@@ -157,7 +157,7 @@ def _chapter3(out: Path, results: list[CampaignResult]) -> list[str]:
 
 
 def _chapter4(out: Path) -> list[str]:
-    from ..guidance.figures import draw_all
+    from ..guidance.chapter4_figures import draw_all
 
     figures = draw_all(out)
     return ["## Chapter 4: potential field and vector field\n",

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from pathlib import Path
 
 import matplotlib
@@ -314,20 +313,3 @@ def figure_mission(outdir: Path) -> Path:
     side.set_title("Depth along the path", fontsize=10)
     side.legend(fontsize=8)
     return _save(fig, outdir, "mission_path.png")
-
-
-def draw_all(outdir: str | Path) -> list[Path]:
-    """Write every figure into ``outdir`` (created if needed); returns the PNG paths."""
-    out = Path(outdir)
-    out.mkdir(parents=True, exist_ok=True)
-    from .field_figures import draw_field_figures  # it draws with this module's helpers
-
-    figures = (figure_4_3, figure_4_4, figure_4_5, figure_4_6, figure_4_12, figure_4_15, figure_4_16, figure_mission)
-    return [draw(out) for draw in figures] + draw_field_figures(out)
-
-
-if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: python -m auv_cosim.components.guidance.figures OUTDIR")
-    for written in draw_all(sys.argv[1]):
-        print(written)

@@ -17,8 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import UserError, one_line
-from ..execution import prepare, run
-from ..pool import InstancePool
+from ..core.execution import prepare, run
+from ..core.pool import InstancePool
 from ..wiring import Wiring, with_overrides
 from .metrics import MetricSpec, measure, signals
 from .spec import Case
@@ -57,7 +57,7 @@ class CaseRecord:
 
 def run_case(task: CaseTask, pool: InstancePool | None = None) -> CaseRecord:
     """Run the case, measure it and write its record beside its results; with a pool, on the FMU
-    instances of the earlier cases, reset (orchestrator/pool.py)."""
+    instances of the earlier cases, reset (orchestrator/core/pool.py)."""
     wall = time.perf_counter()
     case = task.case
     try:

@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import plugins
 from ..errors import did_you_mean
-from ..system import System
+from ..core.system import System
 from ..wiring import TableReader
 
 GENERIC = ("rms", "final", "settling")

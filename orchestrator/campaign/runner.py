@@ -6,7 +6,7 @@ LocalCluster runs them on one worker process per core; ``scheduler`` hands
 them to an existing Dask cluster. Worker processes run one case at a time
 (one thread each): pythonfmu FMUs share their process's interpreter, and a
 worker runs many cases in sequence on the same FMU instances, reset between
-cases (orchestrator/pool.py; reuse=False instantiates them for every case).
+cases (orchestrator/core/pool.py; reuse=False instantiates them for every case).
 
 A worker that dies (killed, out of memory, a crash inside an FMU) costs
 its case only: the scheduler reports it as KilledWorker, the case is marked
@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import UserError
-from ..pool import InstancePool
+from ..core.pool import InstancePool
 from .case import NOT_RUN, OK, CaseRecord, CaseTask, finished_record, remeasure, run_case, run_pooled_case
 from .spec import Campaign
 from .summary import plot_summary, summary_frame

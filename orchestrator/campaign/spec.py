@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import WiringError, did_you_mean, missing_file
-from ..system import System, load_infos, resolve
+from ..core.system import System, load_infos, resolve
 from ..wiring import FMI_INTEGER, TableReader, Value, Wiring, load_wiring, read_toml, with_overrides
 from .metrics import MetricSpec, parse_metrics
 

@@ -8,7 +8,6 @@ SSP masters make of the files.
 
 from __future__ import annotations
 
-import argparse
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -16,15 +15,14 @@ from importlib import import_module
 from pathlib import Path
 from typing import Any
 
-from ..stopping import removed_on_stop
+from ..core.stopping import removed_on_stop
 from ..wiring import Wiring
 
 SUFFIXES = (".ssp", ".ssd")
 
-__all__ = ["SUFFIXES", "export_ssp", "load_ssp", "register", "unpacked_ssp"]
+__all__ = ["SUFFIXES", "export_ssp", "load_ssp", "unpacked_ssp"]
 
-# Loaded on first use (PEP 562): every `auv-cosim` command imports this package to register
-# `export-ssp`, and a run of a wiring file needs neither the reader nor the writer (lxml, 70 ms).
+# Loaded on first use (PEP 562): a run of a wiring file needs neither the reader nor the writer (lxml, 70 ms).
 _HOMES = {"load_ssp": "reader", "export_ssp": "writer"}
 
 
@@ -42,30 +40,3 @@ def unpacked_ssp(path: Path, default_step: float | None = None,
         from .reader import load_ssp
 
         yield load_ssp(path, Path(workdir), default_step, default_stop)
-
-
-def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
-    parser = subparsers.add_parser(
-        "export-ssp", parents=[common], help="write a wiring file's system as an SSP 1.0 archive (.ssp)",
-        description="Check a wiring file against its FMUs and write SystemStructure.ssd, the FMUs and one "
-                    "parameter set per component into one .ssp archive, for other SSP tools (fmpy, libcosim, "
-                    "OMSimulator) and for `auv-cosim run system.ssp`. See docs/ssp.md for what each tool "
-                    "makes of it.")
-    parser.add_argument("wiring", type=Path, help="wiring file (.toml)")
-    parser.add_argument("-o", "--out", type=Path, metavar="SSP",
-                        help="archive to write (default: <wiring name>.ssp in the current folder)")
-    parser.set_defaults(handler=_export)
-
-
-def _export(args: argparse.Namespace) -> int:
-    from ..cli import EXIT_OK
-    from ..wiring import load_wiring
-
-    from .writer import export_ssp
-
-    wiring = load_wiring(args.wiring)
-    path = export_ssp(wiring, args.out or Path(f"{args.wiring.stem}.ssp"))
-    components = ", ".join(f"{c.name} ({c.fmu.name})" for c in wiring.components.values())
-    print(f"{path}: {len(wiring.components)} component(s): {components}; {len(wiring.connections)} connection(s)")
-    print(f"run it with: auv-cosim run {path}")
-    return EXIT_OK

@@ -10,7 +10,7 @@ from __future__ import annotations
 from lxml import etree
 
 from ..errors import did_you_mean
-from ..fmu_import import Variable
+from ..slaves.description import Variable
 from ..wiring import Connection
 from .document import NS, Document, Part
 

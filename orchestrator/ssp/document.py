@@ -14,7 +14,7 @@ from urllib.request import url2pathname
 from lxml import etree
 
 from ..errors import WiringError
-from ..fmu_import import FmuInfo, Variable
+from ..slaves.description import FmuInfo, Variable
 from .format import AUV, OSP, SSC, SSD, SSV, Value, parse_typed
 
 NS = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "osp": OSP, "auv": AUV}

@@ -18,7 +18,7 @@ from pathlib import Path
 from lxml import etree
 
 from ..errors import UserError, WiringError, did_you_mean, with_article
-from ..fmu_import import Variable, read_fmu
+from ..slaves.description import Variable, read_fmu
 from ..wiring import Component, Output, Wiring
 from .connections import read_connections
 from .document import NS, Document, Part

@@ -15,11 +15,10 @@ from lxml import etree
 
 from .. import __version__
 from ..errors import UserError, WiringError
-from ..execution import prepare
-from ..fmu_import import Variable
-from .format import (AUV, AUV_ANNOTATION, FMU_TYPE, OSP, OSP_ANNOTATION, SSC, SSD, SSD_NAME, SSV,
-                         ssv_text, xml_double)
-from ..system import System, item_name
+from ..core.execution import prepare
+from ..slaves.description import Variable
+from .format import AUV, AUV_ANNOTATION, FMU_TYPE, OSP, OSP_ANNOTATION, SSC, SSD, SSD_NAME, SSV, ssv_text, xml_double
+from ..core.system import System, item_name
 from ..wiring import Experiment, Wiring
 
 CONNECTOR_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration")

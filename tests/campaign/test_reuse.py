@@ -9,8 +9,8 @@ from distributed import Client, LocalCluster
 
 from auv_cosim.orchestrator import load_wiring, with_overrides
 from auv_cosim.orchestrator.campaign import load_campaign, run_campaign
-from auv_cosim.orchestrator.execution import run
-from auv_cosim.orchestrator.pool import InstancePool
+from auv_cosim.orchestrator.core.execution import run
+from auv_cosim.orchestrator.core.pool import InstancePool
 from tests.campaign.conftest import write_campaign
 from tests.support import ROOT, run_cli
 

@@ -4,7 +4,7 @@ validator (fmpy.cross_check.validate_vendor_repo) and imported back by `auv-cosi
 from __future__ import annotations
 
 from auv_cosim.orchestrator import __version__
-from auv_cosim.orchestrator.crosscheck import platform
+from auv_cosim.orchestrator.validation.crosscheck import platform
 from tests.support import run_cli
 
 

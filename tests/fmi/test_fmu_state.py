@@ -14,7 +14,9 @@ import pytest
 
 from auv_cosim.components.controller import LAWS
 from auv_cosim.components.slaves.controller import AuvController
-from auv_cosim.orchestrator.fmu_import import Instance, extract_fmu, read_fmu
+from auv_cosim.orchestrator.slaves.fmi2 import Instance
+from auv_cosim.orchestrator.slaves.archive import extract_fmu
+from auv_cosim.orchestrator.slaves.description import read_fmu
 
 IDENTIFIERS = {"plant": "AuvPlant", "guidance": "AuvGuidance", "controller": "AuvController"}
 CONNECTIONS = (  # as in examples/docking.toml
@@ -183,7 +185,7 @@ import sys
 from pathlib import Path
 from auv_cosim.components.controller import LAWS
 from auv_cosim.components.slaves.controller import AuvController
-from auv_cosim.orchestrator.fmu_import import Instance, extract_fmu, read_fmu
+from auv_cosim.orchestrator.slaves.fmi2 import Instance, extract_fmu, read_fmu
 info = read_fmu(Path(sys.argv[1]))
 plant = Instance("plant", info, extract_fmu(info.path), lambda *_: None, [], [])
 plant.setup(0.0, 100.0)

@@ -91,7 +91,7 @@ SHIPPED = ROOT / "examples" / "validation"
 
 @pytest.mark.parametrize("model, case", sorted((m.name, c.name) for m in SHIPPED.iterdir() for c in m.iterdir()))
 def test_our_fmus_reproduce_the_shipped_cross_check_references(built_fmus, tmp_path, model, case):
-    from auv_cosim.orchestrator.validation import validate
+    from auv_cosim.orchestrator.validation.validate import validate
 
     folder = SHIPPED / model / case
     report = validate(built_fmus / f"{model}.fmu", folder / f"{model}_in.csv", folder / f"{model}_ref.csv",
@@ -129,7 +129,7 @@ def test_the_controller_against_a_reference_made_by_fmpy_shows_the_one_step_lag(
     import subprocess
     import sys
 
-    from auv_cosim.orchestrator.validation import validate
+    from auv_cosim.orchestrator.validation.validate import validate
 
     case = SHIPPED / "AuvController" / "heading_step"
     files = [case / f"AuvController{s}" for s in ("_in.csv", "_ref.opt", "_ref.csv")]

@@ -1,6 +1,6 @@
 """Chapter 4 figures are written as PNG files."""
 
-from auv_cosim.components.guidance.figures import draw_all
+from auv_cosim.components.guidance.chapter4_figures import draw_all
 
 
 def test_draw_all_writes_every_figure(tmp_path):

@@ -14,8 +14,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from auv_cosim.orchestrator.fmu_import import read_fmu
-from auv_cosim.orchestrator.observers import grid_time
+from auv_cosim.orchestrator.slaves.description import read_fmu
+from auv_cosim.orchestrator.results.observers import grid_time
 from tests.support import FMPY_HEADERS, ROOT, run_cli, write_wiring
 
 HERE = Path(__file__).parent

@@ -87,7 +87,7 @@ def test_global_options_work_before_or_after_the_command(test_fmus, tmp_path):
 
 
 def test_verbose_shows_the_fmus_informational_messages():
-    from auv_cosim.orchestrator.execution import _logger
+    from auv_cosim.orchestrator.core.execution import _logger
 
     said: list[str] = []
     _logger(said.append, verbose=False)("plant", "ok", 0, "stepping")

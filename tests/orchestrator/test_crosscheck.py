@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from auv_cosim.orchestrator import __version__
-from auv_cosim.orchestrator.crosscheck import VERDICTS, platform, run_tree
+from auv_cosim.orchestrator.validation.crosscheck import VERDICTS, platform, run_tree
 from tests.orchestrator.test_validation import TYPES_IN, TYPES_REF, fmpy_reference
 from tests.support import build_c_gain, build_c_stair, build_c_types, run_cli
 

@@ -1,4 +1,4 @@
-"""A run's figures come from a worker process (orchestrator/figure_worker.py) and are the figures,
+"""A run's figures come from a worker process (orchestrator/results/figure_worker.py) and are the figures,
 the order and the errors of drawing them in the master's process."""
 
 from __future__ import annotations
@@ -7,8 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from auv_cosim.orchestrator import figure_worker, load_wiring, prepare, run
-from auv_cosim.orchestrator.figure_worker import FigureWorker, draw_figures
+from auv_cosim.orchestrator.results import figure_worker
+from auv_cosim.orchestrator import load_wiring, prepare, run
+from auv_cosim.orchestrator.results.figure_worker import FigureWorker, draw_figures
 from tests.support import GAIN_LOOP, build_c_gain, run_cli, write_wiring
 
 

@@ -13,7 +13,7 @@ import pytest
 
 from auv_cosim.orchestrator import load_wiring, prepare, run
 from auv_cosim.orchestrator.errors import WiringError
-from auv_cosim.orchestrator.observers import csv_field
+from auv_cosim.orchestrator.results.observers import csv_field
 from tests.support import build_c_types, run_cli, write_wiring
 
 FIVE = ("r", "i", "b", "s", "e")
@@ -248,7 +248,7 @@ def test_export_ssp_carries_every_type_schema_valid_and_runs_back_to_the_same_ro
 
 
 def test_a_column_name_with_a_comma_is_quoted_in_the_header(tmp_path):
-    from auv_cosim.orchestrator.observers import CsvObserver
+    from auv_cosim.orchestrator.results.observers import CsvObserver
 
     observer = CsvObserver(tmp_path / "r.csv")
     observer.start(["a.x[1,2]", "a.s"])

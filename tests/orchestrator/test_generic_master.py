@@ -11,7 +11,7 @@ from tests.support import GAIN_LOOP, build_c_gain, write_wiring
 
 _PROBE = """
 import sys
-from auv_cosim.orchestrator.cli import _main
+from auv_cosim.orchestrator.commands.cli import _main
 status = _main(sys.argv[1:])
 loaded = sorted(m for m in sys.modules if m.startswith("auv_cosim.components"))
 print("status", status)

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from auv_cosim.orchestrator import load_wiring, prepare, run
-from auv_cosim.orchestrator.observers import grid_time
+from auv_cosim.orchestrator.results.observers import grid_time
 from tests.support import write_wiring
 
 H = 0.1

@@ -12,8 +12,8 @@ import pytest
 from auv_cosim.components.app.contracts import check_fmu
 from auv_cosim.orchestrator import load_wiring, prepare, run
 from auv_cosim.orchestrator.errors import UserError, WiringError
-from auv_cosim.orchestrator.fmu_import import read_fmu
-from auv_cosim.orchestrator.python_component import describe
+from auv_cosim.orchestrator.slaves.description import read_fmu
+from auv_cosim.orchestrator.slaves.python_component import describe
 from auv_cosim.orchestrator.ssp import export_ssp
 from tests.support import ROOT, run_cli, write_wiring
 
@@ -157,7 +157,7 @@ def test_the_built_fmu_restores_its_state_through_fmi(controller_fmu, tmp_path):
     command, ramping at n_rate): a stretch repeated from a restored state repeats it bit for bit."""
     from fmpy.fmi2 import FMU2Slave
 
-    from auv_cosim.orchestrator.fmu_import import extract_fmu
+    from auv_cosim.orchestrator.slaves.archive import extract_fmu
 
     info = read_fmu(controller_fmu)
     ref = {name: v.value_reference for name, v in info.variables.items()}

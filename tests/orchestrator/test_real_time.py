@@ -6,7 +6,7 @@ import pytest
 
 from auv_cosim.orchestrator import load_wiring, run
 from auv_cosim.orchestrator.errors import WiringError
-from auv_cosim.orchestrator.realtime import Pacer
+from auv_cosim.orchestrator.core.realtime import Pacer
 from tests.support import build_c_gain, run_cli, write_wiring
 
 

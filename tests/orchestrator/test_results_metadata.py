@@ -14,10 +14,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from auv_cosim.orchestrator import load_wiring, run  # noqa: E402
-from auv_cosim.orchestrator.fmu_import import read_fmu  # noqa: E402
-from auv_cosim.orchestrator.metadata import display_unit  # noqa: E402
-from auv_cosim.orchestrator.observers import grid_text, grid_time  # noqa: E402
-from auv_cosim.orchestrator.plots import draw_signal  # noqa: E402
+from auv_cosim.orchestrator.slaves.description import read_fmu  # noqa: E402
+from auv_cosim.orchestrator.results.metadata import display_unit  # noqa: E402
+from auv_cosim.orchestrator.results.observers import grid_text, grid_time  # noqa: E402
+from auv_cosim.orchestrator.results.plots import draw_signal  # noqa: E402
 from tests.support import build_c_gain, write_wiring  # noqa: E402
 
 

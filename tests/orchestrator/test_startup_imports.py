@@ -20,7 +20,7 @@ from tests.support import ROOT
 
 _PROBE = """
 import sys
-from auv_cosim.orchestrator.cli import _main
+from auv_cosim.orchestrator.commands.cli import _main
 status = _main(sys.argv[1:])
 heavy = ("scipy", "scipy.signal", "scipy.linalg", "matplotlib", "pandas", "auv_cosim.orchestrator.ssp.reader",
          "auv_cosim.orchestrator.ssp.writer", "auv_cosim.orchestrator.campaign.runner")

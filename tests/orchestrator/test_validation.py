@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from auv_cosim.orchestrator.errors import UserError
-from auv_cosim.orchestrator.validation import format_report, input_at, validate
+from auv_cosim.orchestrator.validation.validate import format_report, input_at, validate
 from tests.support import build_c_gain, build_c_stair, build_c_types, run_cli
 
 

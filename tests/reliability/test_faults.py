@@ -243,7 +243,7 @@ def test_isolation_settings_are_checked(fault_fmu, tmp_path, experiment, isolate
 
 @pytest.mark.parametrize("flush_seconds", [-1.0, 0.5, float("inf")])  # every row, the policy, at the end only
 def test_the_csv_holds_every_row_whatever_the_flush_moment(tmp_path, flush_seconds):
-    from auv_cosim.orchestrator.observers import CsvObserver
+    from auv_cosim.orchestrator.results.observers import CsvObserver
 
     observer = CsvObserver(tmp_path / "results.csv", flush_seconds=flush_seconds)
     observer.start(["a.y"])
@@ -258,8 +258,8 @@ def test_the_csv_holds_every_row_whatever_the_flush_moment(tmp_path, flush_secon
 
 def test_a_run_finished_while_a_row_is_being_logged_keeps_the_whole_rows(tmp_path):
     """A second stop signal's handler finishes the CSV at any moment of the master's work
-    (orchestrator/stopping.py), here in the middle of taking a row's values."""
-    from auv_cosim.orchestrator.observers import CsvObserver
+    (orchestrator/core/stopping.py), here in the middle of taking a row's values."""
+    from auv_cosim.orchestrator.results.observers import CsvObserver
 
     observer = CsvObserver(tmp_path / "results.csv")
     observer.start(["a.y", "a.z"])

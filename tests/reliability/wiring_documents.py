@@ -17,7 +17,7 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-from auv_cosim.orchestrator.system import load_infos, resolve
+from auv_cosim.orchestrator.core.system import load_infos, resolve
 from auv_cosim.orchestrator.wiring import load_wiring, with_overrides
 
 FMUS = ("gain.fmu", "clock.fmu", "sampled.fmu")  # copies of the C test FMUs beside the document

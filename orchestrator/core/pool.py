@@ -16,7 +16,7 @@ freed (or, after fatal, left alone) as without a pool. An instance whose
 fmi2Terminate or fmi2Reset fails is freed and the next run instantiates the
 FMU anew from the same extraction. Only FMI 2.0 FMUs in the master's process
 are pooled: an isolated component's worker process ends with the run
-(orchestrator/isolation.py), and FMI 3.0 FMUs and Python components are made
+(orchestrator/slaves/isolation.py), and FMI 3.0 FMUs and Python components are made
 anew each run.
 
 Instances are matched by component name (the FMU's instance name), the FMU
@@ -29,8 +29,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from .errors import SimulationError
-from .fmu_import import Instance, Variable
+from ..errors import SimulationError
+from ..slaves.fmi2 import Instance
+from ..slaves.description import Variable
 
 Key = tuple
 

@@ -27,9 +27,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .errors import SimulationError, WiringError
-from .fmu_import import FmuInfo, Variable, make_buffers
-from .wiring import Source, Value
+from ..errors import SimulationError, WiringError
+from .description import FmuInfo, Variable
+from .buffers import make_buffers
+from ..wiring import Source, Value
 
 _HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[([^\]]*)\])?\s*$")
 _TRUE, _FALSE = ("true", "1", "1.0"), ("false", "0", "0.0")

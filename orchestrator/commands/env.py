@@ -18,7 +18,7 @@ import sysconfig
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import UserError
+from ..errors import UserError
 
 # imported by the FMUs' Python code: pythonfmu's slave API, the models' numerics
 FMU_IMPORTS = ("pythonfmu", "numpy", "scipy")
@@ -69,7 +69,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 
 def _env(args: argparse.Namespace) -> int:
-    from .cli import EXIT_OK
+    from ..exits import EXIT_OK
 
     variables = host_environment().variables()
     if args.format == "env":

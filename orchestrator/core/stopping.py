@@ -24,8 +24,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from . import isolation
-from .errors import Interrupted
+from ..slaves import isolation
+from ..errors import Interrupted
 
 STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
 GRACE = 2.0  # s a run has to reach its next step after a stop signal before it is ended where it is

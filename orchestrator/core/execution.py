@@ -1,7 +1,7 @@
 """One run of a system: setup -> initialize -> step, with observers and events.
 
 Whatever happens (an FMU failing, NaN, Ctrl-C), the observers finish and the
-instances are freed (or given back to the run's pool, orchestrator/pool.py), so
+instances are freed (or given back to the run's pool, orchestrator/core/pool.py), so
 the CSV holds every completed communication point.
 """
 
@@ -19,20 +19,23 @@ from typing import Any
 
 from .algorithm import Master
 from . import stopping as stop_signals
-from .errors import SimulationError
-from .fmi3 import Instance3
-from .fmu_import import Instance, Variable, extract_fmu, fast_view
-from .isolation import IsolatedInstance
+from ..errors import SimulationError
+from ..slaves.fmi3 import Instance3
+from ..slaves.fmi2 import Instance
+from ..slaves.description import Variable
+from ..slaves.archive import extract_fmu
+from ..slaves.buffers import fast_view
+from ..slaves.isolation import IsolatedInstance
 from .loops import LoopStatistics
 from .manipulators import ScheduledEvents
-from .metadata import write_metadata
-from .observers import CsvObserver, Observer, ProgressObserver, WriteError, output_folder
+from ..results.metadata import write_metadata
+from ..results.observers import CsvObserver, Observer, ProgressObserver, WriteError, output_folder
 from .pool import InstancePool
 from .realtime import Lateness, Pacer
-from .python_component import PythonInstance, load_class
-from .sources import SourceInstance, read_source
+from ..slaves.python_component import PythonInstance, load_class
+from ..slaves.sources import SourceInstance, read_source
 from .system import System, load_infos, parse_value, resolve
-from .wiring import Wiring
+from ..wiring import Wiring
 
 
 @dataclass
@@ -102,7 +105,7 @@ def run(wiring: Wiring, out_dir: Path, progress: bool = False, say: Callable[[st
 
     def end_stuck_run(signum: int) -> None:
         """A stop signal the run could not act on (an FMU call that does not return): save the
-        CSV, say so in one line and leave the process now (orchestrator/stopping.py)."""
+        CSV, say so in one line and leave the process now (orchestrator/core/stopping.py)."""
         for observer in started:
             observer.finish()
         stop_signals.remove_marked_folders()

@@ -27,10 +27,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SimulationError, UserError
-from .fmu_import import FmuInfo, Instance, Variable, extract_fmu, read_fmu
-from .isolation import IsolatedInstance
-from .tables import Table, describe, experiment_step, read_options, read_table
+from ..errors import SimulationError, UserError
+from ..slaves.description import FmuInfo, Variable, read_fmu
+from ..slaves.fmi2 import Instance
+from ..slaves.archive import extract_fmu
+from ..slaves.isolation import IsolatedInstance
+from ..results.tables import Table, describe, experiment_step, read_options, read_table
 
 EXCHANGES = ("consistent", "delayed")
 
@@ -104,7 +106,7 @@ def _held(variable: Variable) -> bool:
 def simulate(info: FmuInfo, inputs: Table | None, names: list[str], start: float, stop: float, step: float,
              exchange: str = "consistent", call_timeout: float | None = None) -> Result:
     """The FMU alone on t_k = start + k*step, driven by the input table under the given exchange.
-    With a call_timeout it runs in a worker process (orchestrator/isolation.py): a crash, or a call
+    With a call_timeout it runs in a worker process (orchestrator/slaves/isolation.py): a crash, or a call
     that takes longer, is a SimulationError."""
     in_vars = [info.variables[n] for n in (inputs.names if inputs else [])]
     out_vars = [info.variables[n] for n in names]

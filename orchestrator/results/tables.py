@@ -17,8 +17,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .errors import UserError
-from .fmu_import import Variable
+from ..errors import UserError
+from ..slaves.description import Variable
 
 OPTIONS_HINT = "lines like StartTime,0.0 / StopTime,10.0 / StepSize,0.1 / RelTol,1e-6"
 

@@ -15,19 +15,18 @@ Verdicts: *rejected*, the model cannot be imported (no FMU, no binary for this
 platform, not FMI 2.0 co-simulation, missing or invalid files); *failed*, it
 ran but a signal does not match, it stopped before the reference ends, or the
 FMU failed, crashed or hung (each FMU runs in a worker process of its own,
-orchestrator/isolation.py, so a crash costs only its verdict); *passed*, every
+orchestrator/slaves/isolation.py, so a crash costs only its verdict); *passed*, every
 signal matches up to the reference's end.
 """
 
 from __future__ import annotations
 
-import argparse
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from . import __version__
-from .errors import UserError
+from .. import __version__
+from ..errors import UserError
 
 TOOL = "auv-cosim"
 VERDICTS = ("passed", "failed", "rejected")
@@ -68,8 +67,8 @@ def find_models(tree: Path, platform_name: str) -> list[Path]:
 def check_model(folder: Path, platform_name: str, exchange: str, results: Path,
                 call_timeout: float = TIMEOUT) -> tuple[str, str]:
     """Validate one model, its FMU in a worker process, and write its result files; (verdict, reason)."""
-    from .tables import write_table
-    from .validation import SimulationFailed, format_report, validate
+    from ..results.tables import write_table
+    from .validate import SimulationFailed, format_report, validate
 
     name = folder.name
     fmu, reference, options = folder / f"{name}.fmu", folder / f"{name}_ref.csv", folder / f"{name}_ref.opt"
@@ -102,7 +101,7 @@ def check_model(folder: Path, platform_name: str, exchange: str, results: Path,
 def _check_platform(fmu: Path, platform_name: str) -> None:
     from fmpy import supported_platforms
 
-    from .fmu_import import read_fmu
+    from ..slaves.description import read_fmu
 
     read_fmu(fmu)  # FMI 2.0 co-simulation, or a UserError that says why not
     have = supported_platforms(str(fmu))
@@ -155,42 +154,6 @@ def run_tree(tree: Path, results_root: Path, platform_name: str, exchange: str,
         verdict, reason = check_model(folder, platform_name, exchange, results, call_timeout)
         outcomes.append(Outcome(folder.name, tool_dir.name, version_dir.name, verdict, reason, str(results)))
     return outcomes
-
-
-# -- command line -------------------------------------------------------------------------------
-
-def register(sub: Any, common: argparse.ArgumentParser) -> None:
-    from .cli import json_option
-
-    parser = sub.add_parser("crosscheck", parents=[common], help="run the models of an FMI Cross-Check tree",
-                            description="Validate every FMI 2.0 co-simulation model of an FMI Cross-Check tree "
-                                        "(fmus/2.0/cs/<platform>/<tool>/<version>/<model>/) for this platform "
-                                        "against its references and write the importing tool's result files "
-                                        "(passed, failed or rejected, README.md, <model>_out.csv) under "
-                                        "results/. Exit status 0 if every model passed, 1 otherwise.")
-    parser.add_argument("tree", type=Path, metavar="DIR", help="the Cross-Check tree (its root or its fmus/ folder)")
-    parser.add_argument("--results", type=Path, metavar="DIR",
-                        help="where the results/ layout goes (default: DIR/results beside DIR/fmus)")
-    parser.add_argument("--platform", default=None, help="platform folder to run (default: this machine's)")
-    parser.add_argument("--exchange", choices=("consistent", "delayed"), default="consistent",
-                        help="when outputs are read (as for validate; default: consistent)")
-    parser.add_argument("--timeout", type=float, default=TIMEOUT, metavar="S",
-                        help=f"seconds an FMI call may take before its model is failed (default: {TIMEOUT:g})")
-    json_option(parser, "the outcomes")
-    parser.set_defaults(handler=_crosscheck)
-
-
-def _crosscheck(args: argparse.Namespace) -> int:
-    from .cli import EXIT_FAILED, EXIT_OK, print_json
-
-    root = args.tree.parent if args.tree.name == "fmus" else args.tree
-    results = args.results or root / "results"
-    outcomes = run_tree(args.tree, results, args.platform or platform(), args.exchange, args.timeout)
-    if args.json:
-        print_json([asdict(o) for o in outcomes])
-    else:
-        print("\n".join(summary_table(outcomes)))
-    return EXIT_OK if all(o.verdict == "passed" for o in outcomes) else EXIT_FAILED
 
 
 def summary_table(outcomes: list[Outcome]) -> list[str]:

@@ -18,8 +18,10 @@ from typing import Any, Callable
 
 from fmpy.fmi3 import FMU3Slave, fmi3IntermediateUpdateCallback, fmi3LogMessageCallback
 
-from .errors import SimulationError
-from .fmu_import import FmuInfo, Instance, Variable, _Buffers, _StringBuffers
+from ..errors import SimulationError
+from .description import FmuInfo, Variable
+from .fmi2 import Instance
+from .buffers import _Buffers, _StringBuffers
 
 _C = {"Float64": ctypes.c_double, "Float32": ctypes.c_float, "Boolean": ctypes.c_bool, "String": ctypes.c_char_p,
       "Enumeration": ctypes.c_int64, "Int8": ctypes.c_int8, "Int16": ctypes.c_int16, "Int32": ctypes.c_int32,

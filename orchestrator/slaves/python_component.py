@@ -29,8 +29,10 @@ from xml.etree.ElementTree import tostring
 
 from fmpy import read_model_description
 
-from .errors import SimulationError, UserError, did_you_mean, missing_file, one_line, printable
-from .fmu_import import ACCESSOR, STATUS, FmuInfo, Variable, fmu_message, info_from_description, make_buffers
+from ..errors import SimulationError, UserError, did_you_mean, missing_file, one_line, printable
+from .buffers import ACCESSOR, make_buffers
+from .status import STATUS, fmu_message
+from .description import FmuInfo, Variable, info_from_description
 
 _INTERFACE = ("to_xml", "do_step", "setup_experiment", "enter_initialization_mode", "exit_initialization_mode",
               "get_real", "set_real")
@@ -97,7 +99,7 @@ def describe(path: Path, name: str) -> FmuInfo:
 
 class PythonInstance:
     """One instance of a Python component, stepped by the master like an FMU instance
-    (fmu_import.Instance): its calls, with the values exchanged through the same buffers."""
+    (fmi2.Instance): its calls, with the values exchanged through the same buffers."""
 
     def __init__(self, name: str, info: FmuInfo, cls: type, on_log: Callable[[str, str, int, str], None],
                  inputs: list[Variable], outputs: list[Variable]) -> None:

@@ -30,8 +30,9 @@ from collections.abc import Callable
 from operator import itemgetter
 from typing import Any
 
-from .errors import SimulationError
-from .fmu_import import Instance, fast_view
+from ..errors import SimulationError
+from ..slaves.fmi2 import Instance
+from ..slaves.buffers import fast_view
 from .loops import LoopStatistics, Relaxation
 from .system import System
 

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 from typing import Any, Protocol
 
-from .errors import SimulationError, UserError, printable
+from ..errors import SimulationError, UserError, printable
 
 
 class Observer(Protocol):

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from .fmu_import import Instance, Variable
+from ..slaves.fmi2 import Instance
+from ..slaves.description import Variable
 
 
 class ScheduledEvents:

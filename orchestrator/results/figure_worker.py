@@ -26,7 +26,7 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
-from .system import System
+from ..core.system import System
 
 
 class FigureWorker:
@@ -173,7 +173,7 @@ def _serve(reply_fd: int, figure_set: str) -> None:
     import pandas  # noqa: F401
 
     from . import plots  # noqa: F401
-    from . import plugins
+    from .. import plugins
 
     if figure_set:
         plugins.load("figures", figure_set)

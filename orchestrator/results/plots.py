@@ -12,9 +12,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from . import plugins
+from .. import plugins
 from .metadata import read_metadata
-from .system import System
+from ..core.system import System
 
 MAX_PANELS = 12
 TIME_LABEL = "time [s]"  # the one time axis of every plot

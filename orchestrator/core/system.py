@@ -15,11 +15,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .errors import UserError, WiringError, did_you_mean, with_article
-from .python_component import describe
-from .sources import read_source
-from .fmu_import import FmuInfo, Variable, check_binary, read_fmu
-from .wiring import FMI_INTEGER, Value, Wiring, shown
+from ..errors import UserError, WiringError, did_you_mean, with_article
+from ..slaves.python_component import describe
+from ..slaves.sources import read_source
+from ..slaves.description import FmuInfo, Variable, check_binary, read_fmu
+from ..wiring import FMI_INTEGER, Value, Wiring, shown
 
 
 @dataclass(frozen=True)
@@ -66,7 +66,7 @@ def load_infos(wiring: Wiring) -> dict[str, FmuInfo]:
         except UserError as exc:
             raise WiringError(str(wiring.source), f"components.{name}.fmu", str(exc),
                               "run `auv-cosim build` first" if _is_ours(component.fmu) else "") from None
-    for name, source in wiring.sources.items():  # signal sources take part like FMUs (orchestrator/sources.py)
+    for name, source in wiring.sources.items():  # signal sources take part like FMUs (orchestrator/slaves/sources.py)
         infos[name] = read_source(source, wiring.source)[0]
     return infos
 

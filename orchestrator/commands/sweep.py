@@ -9,7 +9,7 @@ from typing import Any
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
-    from ..cli import json_option
+    from ..jsonout import json_option
 
     parser = subparsers.add_parser(
         "sweep", parents=[common], help="run a campaign: a parameter sweep or Monte Carlo study of a wiring file",
@@ -38,9 +38,10 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from ..cli import EXIT_FAILED, EXIT_OK, print_json
-    from .runner import run_campaign
-    from .spec import load_campaign
+    from ..exits import EXIT_FAILED, EXIT_OK
+    from ..jsonout import print_json
+    from ..campaign.runner import run_campaign
+    from ..campaign.spec import load_campaign
 
     campaign = load_campaign(args.campaign)
     out_dir = args.out or Path("out") / campaign.name
@@ -68,8 +69,8 @@ def _sweep(args: argparse.Namespace) -> int:
 
 
 def _list_cases(campaign: Any, out_dir: Path) -> int:
-    from ..cli import EXIT_OK
-    from .case import CaseTask, finished_record
+    from ..exits import EXIT_OK
+    from ..campaign.case import CaseTask, finished_record
 
     done = 0
     for case in campaign.cases:

@@ -1,6 +1,6 @@
 """Crash isolation: one FMU instance in a worker process of its own.
 
-`IsolatedInstance` is a drop-in for `fmu_import.Instance`: the worker builds a
+`IsolatedInstance` is a drop-in for `fmi2.Instance`: the worker builds a
 real `Instance` and the master drives it through a pipe. Values move through
 one shared-memory block per instance (a memfd both processes map): the master
 copies its buffers into the block on `push_inputs` and out of it on
@@ -35,8 +35,9 @@ import tempfile
 from pathlib import Path
 from typing import Any, Callable
 
-from .errors import Interrupted, SimulationError
-from .fmu_import import FmuInfo, Instance, Variable, read_fmu
+from ..errors import Interrupted, SimulationError
+from .description import FmuInfo, Variable, read_fmu
+from .fmi2 import Instance
 
 _COMMAND = struct.Struct("<BBddI")  # op, flags, t, h, payload length
 _REPLY = struct.Struct("<BiI")  # kind, status, payload length
@@ -52,7 +53,7 @@ _POINTER_CODES = "zZP"  # ctypes simple types that hold pointers: cannot cross a
 
 START_ALLOWANCE = 30.0  # s a worker may take to start (Python, fmpy) on top of the call time limit
 _busy = 0  # > 0 while the master waits for a worker: a stop signal may then interrupt at once
-_pending_stop = 0  # a stop signal the run has noted and not acted on yet (orchestrator/stopping.py)
+_pending_stop = 0  # a stop signal the run has noted and not acted on yet (orchestrator/core/stopping.py)
 
 
 def waiting_on_worker() -> bool:
@@ -67,7 +68,7 @@ def note_stop(signum: int) -> None:
 
 
 class _Shared:
-    """One exchanged buffer on the master's side, in the shape of fmu_import's: a ctypes
+    """One exchanged buffer on the master's side, in the shape of fmi2's: a ctypes
     array copied to and from the shared block, or a list of values (strings) pickled."""
 
     def __init__(self, names: list[str], ctype: Any, block: mmap.mmap, offset: int | None, values: Any) -> None:

@@ -19,8 +19,8 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
-from .fmu_import import FmuInfo, Variable
-from .system import System
+from ..slaves.description import FmuInfo, Variable
+from ..core.system import System
 
 SUFFIX = ".meta.json"
 

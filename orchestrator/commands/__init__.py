@@ -1,0 +1,1 @@
+"""The `auv-cosim` command line: `cli` parses and dispatches, one module per command."""

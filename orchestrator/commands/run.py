@@ -1,0 +1,94 @@
+"""`auv-cosim run WIRING`: co-simulate a wiring file's (or an SSP's) system into an output folder."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from ..errors import one_line
+from ..exits import EXIT_FAILED, EXIT_OK
+from ..jsonout import json_option, print_json
+
+if TYPE_CHECKING:
+    from ..wiring import Wiring
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    run = sub.add_parser("run", parents=[common], help="co-simulate the system of a wiring file",
+                         description="Co-simulate the FMUs of a wiring file (TOML, see docs/wiring.md) and "
+                                     "write results.csv and plots into the output folder.")
+    run.add_argument("wiring", type=Path, help="wiring file (.toml), or an SSP system (.ssp archive or .ssd file, "
+                                               "see docs/ssp.md)")
+    run.add_argument("-o", "--out", type=Path, help="output folder (default: output.dir of the wiring file, "
+                                                    "else out/<wiring name>)")
+    run.add_argument("--stop", type=float, metavar="T", help="override experiment.stop [s]")
+    run.add_argument("--step", type=float, metavar="H", help="override experiment.step [s]")
+    run.add_argument("--real-time", type=float, nargs="?", const=1.0, metavar="FACTOR",
+                     help="pace the steps against the wall clock, FACTOR simulated s per s (default 1: real time); "
+                          "the summary says how late the steps were")
+    run.add_argument("--set", action="append", default=[], metavar="COMP.NAME=VALUE",
+                     help="set a parameter or input start value, e.g. --set plant.u0=1.3 (repeatable)")
+    run.add_argument("--no-plots", action="store_true", help="write the CSV only")
+    json_option(run, "the run's summary")
+    run.add_argument("--isolate", action="store_true",
+                     help="run every FMU in a worker process of its own, so that a crash or hang inside one "
+                          "ends the run with a message and a complete CSV (docs/reliability.md)")
+    run.set_defaults(handler=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .. import ssp
+    from ..wiring import load_wiring
+
+    if args.wiring.suffix.lower() in ssp.SUFFIXES:
+        with ssp.unpacked_ssp(args.wiring, args.step, args.stop) as wiring:  # a .ssp's FMUs live until the run ends
+            return _simulate(args, wiring)
+    return _simulate(args, load_wiring(args.wiring))
+
+
+def _simulate(args: argparse.Namespace, wiring: Wiring) -> int:
+    from ..core.execution import run
+    from ..results.figure_worker import FigureWorker
+    from ..results.metadata import sidecar
+    from ..wiring import with_overrides
+
+    wiring = with_overrides(wiring, args.stop, args.step, args.set, real_time=args.real_time)
+    out_dir = args.out or wiring.output.dir or Path("out") / args.wiring.stem
+    say = (lambda text: None) if args.quiet else (lambda text: print(text, file=sys.stderr))
+    # figures are drawn by a worker that imports matplotlib while the run steps (figure_worker.py)
+    worker = FigureWorker(wiring.output.figures) if wiring.output.plots and not args.no_plots else None
+    figures: list[Path] = []
+    try:
+        result = run(wiring, out_dir, progress=not args.quiet and not args.json and sys.stderr.isatty(), say=say,
+                     verbose=args.verbose, isolate=args.isolate)
+        if worker is not None and result.steps > 0:
+            figures = worker.draw(result.csv, result.system, out_dir)
+    finally:
+        if worker is not None:
+            worker.close()
+    if args.json:
+        print_json({"status": result.status, "message": result.message, "steps": result.steps,
+                    "end_time": result.end_time, "wall_time": result.wall_time,
+                    "real_time_factor": result.real_time_factor, "results": result.csv,
+                    "metadata": sidecar(result.csv), "plots": figures, "warnings": result.warnings,
+                    "lateness": dataclasses.asdict(result.lateness) if result.lateness else None,
+                    "loops": dataclasses.asdict(result.loops) if result.loops else None,
+                    "coupling": dataclasses.asdict(result.coupling) if result.coupling else None})
+    if result.ok:
+        if not args.quiet and not args.json:
+            print(f"{result.status}: {result.steps} steps to t={result.end_time:g} s in {result.wall_time:.2f} s "
+                  f"({result.real_time_factor:.0f}x real time){'; ' + result.message if result.message else ''}")
+            for statistics in (result.lateness, result.loops, result.coupling):
+                if statistics is not None:
+                    print(statistics)
+            print(f"results: {result.csv}")
+            for figure in figures:
+                print(f"plot:    {figure}")
+        return EXIT_OK
+    partial = f"; results up to t={result.end_time:g} s in {result.csv}" if result.csv.is_file() else ""
+    what = result.message if result.status == "interrupted" else f"{result.status}: {result.message}"
+    print(f"auv-cosim: {one_line(what)}{partial}", file=sys.stderr)
+    return 128 + result.signal if result.status == "interrupted" else EXIT_FAILED

@@ -1,4 +1,4 @@
-"""Every benchmark of the performance issue in one run: `python benchmarks/run.py [--out FILE] [--readme] [--no-peers]`.
+"""Every benchmark of the performance issue in one run: `python benchmarks/run.py [--out FILE] [--no-peers]`.
 
 One run on one machine measures, for the docking mission (300 s simulated at
 a 0.05 s step, SMC laws, the default start of examples/docking.toml, every
@@ -25,7 +25,6 @@ output logged):
 Every ratio and every target of the performance issue (issue 16) is computed
 from this run's numbers, with the load average and the CPU count noted. A
 section that fails says so with its error line; the others are still written.
---readme also rewrites the README's performance table from this run.
 Timing belongs here, not in the tests: numbers vary with the machine's load.
 """
 
@@ -70,7 +69,6 @@ from whole_run import one_run  # noqa: E402
 BENCH = ROOT / "benchmarks"
 COFMUPY_VENV = BENCH / ".venv-cofmupy"
 PROCESS_REPEATS = 3  # whole `auv-cosim run` processes, each way
-README_BEGIN, README_END = "<!-- benchmarks/run.py --readme: begin -->", "<!-- benchmarks/run.py --readme: end -->"
 
 
 LOG: list[list[str]] = []  # (elapsed, section, load average) of each section's start, for the report
@@ -504,63 +502,6 @@ def report(m: dict, failures: dict[str, str], started: dict[str, str]) -> str:
     return "\n".join(parts)
 
 
-def readme_block(m: dict, started: dict[str, str]) -> str:
-    """The README's performance block, from this run."""
-    body = []
-    if m.get("core"):
-        body.append(("the three cores, stepped directly in Python", sum(m["core"].values()), STOP, STEPS))
-    if m.get("fmu"):
-        body.append(("the three FMUs, each alone through fmpy (sum)", sum(m["fmu"].values()), STOP, STEPS))
-    if m.get("mission"):
-        body.append(("the mission through our master (stepping loop)", m["mission"]["loop"], STOP, STEPS))
-    for key in ("process", "process_plots"):
-        if m.get(key):
-            p = m[key]
-            body.append((f"`{p['command']}`, the whole process ({p['end']:g} s simulated)", p["wall"], p["end"],
-                         round(p["end"] / STEP)))
-    for key, name in (("libcosim", "libcosim"), ("cofmupy", "CoFmuPy")):
-        if m.get(key):
-            body.append((f"the same FMUs through {name} (stepping)", m[key]["loop"], STOP, STEPS))
-    lines = ["| | per step (wall) | real-time factor |", "| --- | --- | --- |"]
-    lines += [f"| {name} | {seconds / steps * 1e6:,.0f} us | {simulated / seconds:,.0f}x |"
-              for name, seconds, simulated, steps in body]
-    text = [f"From the run of {started['at']} on commit {started['commit']}, {os.cpu_count()} CPUs, load average "
-            f"{started['load']} before and {m['load_after']} after"
-            + (f"; **a loaded machine** (the load average reached {busiest_load(started, m):.1f})."
-               if busiest_load(started, m) >= (os.cpu_count() or 1) else ".")]
-    if m.get("mission"):
-        peers = [f"{m['mission']['loop'] / m[key]['loop']:.2f} of {name}'s" for key, name in
-                 (("libcosim", "libcosim"), ("cofmupy", "CoFmuPy")) if m.get(key)]
-        if peers:
-            text.append(f"Our master's stepping loop takes {' and '.join(peers)} time on the same FMUs (wall).")
-    if m.get("sdre"):
-        by_mode = {mode: [us for (mode_, _), us in m["sdre"].items() if mode_ == mode] for mode in ("pitch", "depth")}
-        text.append("An SDRE or SDRE-HOSMC controller step costs " + " and ".join(
-            f"{min(v):.0f}-{max(v):.0f} us of CPU in {mode} mode" for mode, v in by_mode.items() if v) + ".")
-    if m.get("campaign"):
-        c = m["campaign"]
-        if not c.walls:
-            workers = ""
-        elif speedup(c)[1] is None:
-            workers = "; the 2-worker speedup was not judged (above its measured cap: the load changed between them)"
-        else:
-            workers = f"; the 18-run docking matrix runs {c.speedup:.2f}x faster on two workers against a measured " \
-                      f"cap of {c.cap:.2f}x"
-        text.append(f"A campaign's per-case fixed overhead is {c.overhead:.3f} s of CPU with reused instances{workers}.")
-    text.append("Every other number (FMU state, crash isolation) and the performance issue's targets, met or not, "
-                "are in [benchmarks/results.md](benchmarks/results.md).")
-    return "\n".join([README_BEGIN, "", "\n".join(lines), "", "\n".join(text), "", README_END])
-
-
-def write_readme(table_text: str) -> None:
-    readme = ROOT / "README.md"
-    text = readme.read_text(encoding="utf-8")
-    begin, end = text.find(README_BEGIN), text.find(README_END)
-    if begin < 0 or end < begin:
-        sys.exit(f"benchmarks: {readme} has no {README_BEGIN} ... {README_END} block to rewrite")
-    readme.write_text(text[:begin] + table_text + text[end + len(README_END):], encoding="utf-8")
-
-
 def measure(work: Path, peers: bool) -> tuple[dict, dict[str, str]]:
     m, failures = {}, {}
     if peers and not (COFMUPY_VENV / "bin" / "python").is_file():  # installed before any timing, not between
@@ -617,7 +558,6 @@ def fmus_problem() -> str | None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=BENCH / "results.md", help="Markdown report")
-    parser.add_argument("--readme", action="store_true", help="also rewrite the README's performance table")
     parser.add_argument("--no-peers", action="store_true", help="leave CoFmuPy out (no venv of its own)")
     args = parser.parse_args()
     problem = fmus_problem()
@@ -633,9 +573,6 @@ def main() -> None:
     args.out.write_text(text, encoding="utf-8")
     print(text)
     print(f"written: {args.out}")
-    if args.readme:
-        write_readme(readme_block(m, started))
-        print(f"written: {ROOT / 'README.md'} (performance table)")
     sys.stdout.flush()
     ours_failed = set(failures) - {"(d) CoFmuPy"}  # a peer we do not ship may fail; our own sections may not
     os._exit(1 if ours_failed else 0)  # pythonfmu's finalizer at exit (docs/fmi-notes.md)

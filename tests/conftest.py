@@ -1,9 +1,12 @@
-"""Shared fixtures: FMUs built once per session."""
+"""Shared fixtures: FMUs built once per session, and a session that stays out of the user's files."""
 
 from __future__ import annotations
 
+import os
+import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -11,6 +14,19 @@ import pytest
 from tests.support import build_c_gain, build_test_fmu
 
 ROOT = Path(__file__).resolve().parents[1]
+
+# Every cache and configuration folder that our code, matplotlib or a child process might write
+# under the home folder points into one temporary folder instead, set before anything is imported
+# and inherited by every subprocess the tests start (the CLI, isolated workers, campaign workers).
+SESSION_HOME = Path(tempfile.mkdtemp(prefix="auvcosim-tests-"))
+for variable, folder in (("AUVCOSIM_CACHE", "cache/auv-cosim"), ("XDG_CACHE_HOME", "cache"),
+                         ("XDG_CONFIG_HOME", "config"), ("MPLCONFIGDIR", "config/matplotlib"), ("HOME", "home")):
+    os.environ[variable] = str(SESSION_HOME / folder)
+    (SESSION_HOME / folder).mkdir(parents=True, exist_ok=True)
+
+
+def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    shutil.rmtree(SESSION_HOME, ignore_errors=True)
 
 
 @pytest.fixture(scope="session")

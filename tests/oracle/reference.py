@@ -125,9 +125,6 @@ class Reference:
         self.algorithm = e.get("algorithm", "jacobi")
         self.delayed = e.get("exchange", "consistent") == "delayed"
         self.initial_exchange = e.get("initialization", "exchange") == "exchange"
-        ratio = (self.stop - self.start) / self.step
-        self.n = max(0, math.ceil(ratio - GRID_TOLERANCE))
-        self.on_grid = abs(ratio - self.n) <= GRID_TOLERANCE
         self.connections = [_connection(c) for c in spec.get("connections", [])]
         self.participants: dict[str, Participant] = {}
         for name, source in spec.get("sources", {}).items():
@@ -148,6 +145,13 @@ class Reference:
             p.inputs = {k: port.start for k, port in p.ports.items() if port.causality == "input"}
             self.parameters[name] = {k: _value(p.ports[k], v) for k, v in component.get("parameters", {}).items()}
             self.participants[name] = p
+        ratio = (self.stop - self.start) / self.step
+        self.n = max(0, math.ceil(ratio - GRID_TOLERANCE))
+        self.on_grid = abs(ratio - self.n) <= GRID_TOLERANCE
+        cut = not self.on_grid and any(p.fixed_step for p in self.participants.values())
+        if cut:  # no shortened step for an FMU that cannot take one: the run ends at the last full step
+            self.n, self.on_grid = self.n - 1, True
+        self.end = self.start + self.n * self.step if cut else self.stop
         self.order = list(spec.get("sources", {})) + list(e.get("order", spec.get("components", {})))
         self.events = sorted(((float(ev["time"]), *ref.split("."), value)
                               for ev in spec.get("events", []) for ref, value in ev["set"].items()),
@@ -159,7 +163,7 @@ class Reference:
     # -- time ---------------------------------------------------------------------
 
     def time(self, k: int) -> float:
-        return self.stop if k >= self.n else self.start + k * self.step
+        return self.end if k >= self.n else self.start + k * self.step
 
     def span(self, p: Participant, k: int) -> float:
         """The step p takes from point k: m*step, the last one cut to end at stop."""

@@ -20,6 +20,9 @@ SEVERAL_EVENTS_ON_ONE_INPUT = False
 # Issue 23, part 2: start values are set before fmi2SetupExperiment, so an FMU that, like the
 # 20-sim one, takes a parameter only in initialization mode ignores it (x0 of our blocks).
 START_VALUES_IN_INITIALIZATION_MODE = False
+# Issue 23, part 2: canHandleVariableCommunicationStepSize="false" is never read; such an FMU
+# (OFixedGain) still gets a shortened last step at a stop off the grid.
+FIXED_STEP_FMU_AT_AN_OFF_GRID_STOP = False
 # Finding (tests/oracle/README.md, F1): an event at a point inside a slow component's step makes
 # the master read that component's outputs at its step's end, ahead of time.
 EVENTS_INSIDE_A_SLOW_STEP = False
@@ -43,7 +46,7 @@ GAINS = (2.0, -0.5, 0.1, 3.0)
 OFFSETS = (0.0, 1.0, -0.3)
 REALS = (0.0, 1.0, -2.5, 0.7, 1e-3)
 TEXTS = ("", "a", "x,y", 'q"')
-KIND_NAMES = ("gain", "integrator", "delay", "ftstate", "types")
+KIND_NAMES = ("gain", "integrator", "delay", "ftstate", "types", "fixedgain")
 
 
 @dataclass
@@ -159,8 +162,11 @@ def systems(draw: Any, fmus: dict[str, str], kinds: tuple[str, ...] = KIND_NAMES
                          "initialization": draw(st.sampled_from(("exchange", "none")))}
     if algorithm == "gauss-seidel":
         system.experiment["order"] = draw(st.permutations(list(components)))
-    if draw(st.booleans()):
-        system.multiples = {name: draw(st.sampled_from((1, 1, 2, 3))) for name in components}
+    if off_grid and not FIXED_STEP_FMU_AT_AN_OFF_GRID_STOP:
+        components.update((name, "gain") for name, kind in components.items() if kind == "fixedgain")
+    if draw(st.booleans()):  # an FMU that cannot vary its step keeps the base step
+        system.multiples = {name: draw(st.sampled_from((1, 1, 2, 3))) for name, kind in components.items()
+                            if kind != "fixedgain"}
     multi_rate = any(m > 1 for m in system.multiples.values())
 
     # connections: each input at most one source of its type; no cycle through direct feedthrough

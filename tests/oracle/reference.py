@@ -10,7 +10,7 @@ initialization mode, start values and parameters, initial exchange, exit, then d
 t_k = start + k*step. The exchange at a communication point repeats passes, each setting every
 taking-part component's inputs and reading its outputs, until no input changes: for systems
 without an algebraic loop that is the consistent solution whatever the order, with no use of
-the FMUs' declared dependencies.
+the FMUs' declared dependencies; an algebraic loop is iterated to a fixed point.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from fmpy.fmi2 import FMU2Slave
 
 EVENT_TOLERANCE = 1e-6  # of a step: an event acts at the first point at or after its time
 GRID_TOLERANCE = 1e-9  # of a step: a remainder this small is rounding, not a shorter last step
+LOOP_TOLERANCE, LOOP_PASSES = 1e-15, 1000  # an algebraic loop's plain fixed-point iteration
 
 
 @dataclass
@@ -198,17 +199,24 @@ class Reference:
             p.outputs = {name: _get(p, name) for name, port in p.ports.items() if port.causality == "output"}
 
     def exchange(self, taking_part: list[Participant]) -> None:
-        """Inputs consistent with outputs at one time point: passes until no input changes."""
-        every_input = lambda: [dict(q.inputs) for q in self.participants.values()]  # noqa: E731
-        for _ in range(len(self.participants) + 2):
+        """Inputs consistent with outputs at one time point: passes until no input changes. Without
+        an algebraic loop that happens within one pass per component; a loop is iterated plainly
+        (converging where its gain is below 1) until no Real input changes by more than
+        LOOP_TOLERANCE relative to max(1, |value|)."""
+        every_input = lambda: [(q.name, k, v) for q in self.participants.values()  # noqa: E731
+                               for k, v in q.inputs.items()]
+        for passes in range(1, LOOP_PASSES + 1):
             before = every_input()
             for p in taking_part:
                 self.set_inputs(p)
                 self.read_outputs(p)
                 self.route(p)
-            if every_input() == before:
+            after = every_input()
+            if after == before or passes > len(self.participants) + 1 and all(
+                    isinstance(b, float) and abs(b - a) <= LOOP_TOLERANCE * max(1.0, abs(b)) or a == b
+                    for (_, _, a), (_, _, b) in zip(before, after)):
                 return
-        raise AssertionError("the reference's exchange found no fixed point: the system has an algebraic loop")
+        raise AssertionError(f"the reference's exchange found no fixed point in {LOOP_PASSES} passes")
 
     def apply_events(self, t: float) -> None:
         while self.events and self.events[0][0] <= t + EVENT_TOLERANCE * self.step:

@@ -14,7 +14,8 @@ from tests.oracle.compare import differences
 from tests.oracle.reference import simulate
 
 
-def _run(text: str, oracle_fmus: dict[str, Path], unpacked: Path, folder: Path) -> tuple[dict[str, list], list[str]]:
+def _run(text: str, oracle_fmus: dict[str, Path], unpacked: Path, folder: Path, tolerance: float = 0.0
+         ) -> tuple[dict[str, list], list[str]]:
     """The reference's columns (as numbers where they are) and what differs in our master's run."""
     for path in oracle_fmus.values():
         (folder / path.name).symlink_to(path)
@@ -23,7 +24,7 @@ def _run(text: str, oracle_fmus: dict[str, Path], unpacked: Path, folder: Path) 
     rows = simulate(wiring, unpacked)
     names = ["time", *tomllib.loads(wiring.read_text())["output"]["log"]]
     columns = {name: [_number(row[i]) for row in rows] for i, name in enumerate(names)}
-    return columns, differences(wiring, unpacked, folder)
+    return columns, differences(wiring, unpacked, folder, tolerance)
 
 
 def _known_bug(fixed: bool, found: list[str]) -> None:
@@ -276,6 +277,36 @@ def test_an_fmu_that_cannot_vary_its_step_gets_no_shortened_step(oracle_fmus, un
     columns, found = _run(text, oracle_fmus, unpacked, tmp_path)
     assert columns["time"] == [0.0, 0.1, 0.2]  # the reference's decision: end at the last full step
     _known_bug(systems.FIXED_STEP_FMU_AT_AN_OFF_GRID_STOP, found)
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
+def test_an_algebraic_loop_is_solved_at_every_point(algorithm, oracle_fmus, unpacked, tmp_path):
+    """g.y = 0.5 g.u and f.y = x + 0.8 f.u in a loop, f.u = g.y + 1 and g.u = f.y + 2 (loop gain 0.4):
+    at each point g.u = (x + 2.8) / 0.6, with f's state x += h * f.u. Both masters iterate it, so
+    they agree to 1e-12, not to the bit."""
+    text = f"""
+        connections = [{{ from = "g.y", to = "f.u", offset = 1.0 }}, {{ from = "f.y", to = "g.u", offset = 2.0 }}]
+        [experiment]
+        stop = 0.3
+        step = 0.1
+        algorithm = "{algorithm}"
+        loop_tolerance = 1e-14
+        [components.g]
+        fmu = "OGain.fmu"
+        parameters = {{ k = 0.5 }}
+        [components.f]
+        fmu = "OFtState.fmu"
+        parameters = {{ k = 0.8 }}
+        [output]
+        log = ["g.u", "f.u"]
+    """
+    columns, found = _run(text, oracle_fmus, unpacked, tmp_path, tolerance=1e-12)
+    x, expected = 0.0, []
+    for _ in range(4):
+        expected.append((x + 2.8) / 0.6)
+        x += 0.1 * (0.5 * expected[-1] + 1.0)
+    assert columns["g.u"] == pytest.approx(expected, rel=1e-13)
+    assert not found
 
 
 def test_all_five_types_are_exchanged_and_set_by_events(oracle_fmus, unpacked, tmp_path):

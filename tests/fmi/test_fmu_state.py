@@ -185,7 +185,9 @@ import sys
 from pathlib import Path
 from auv_cosim.components.controller import LAWS
 from auv_cosim.components.slaves.controller import AuvController
-from auv_cosim.orchestrator.slaves.fmi2 import Instance, extract_fmu, read_fmu
+from auv_cosim.orchestrator.slaves.archive import extract_fmu
+from auv_cosim.orchestrator.slaves.description import read_fmu
+from auv_cosim.orchestrator.slaves.fmi2 import Instance
 info = read_fmu(Path(sys.argv[1]))
 plant = Instance("plant", info, extract_fmu(info.path), lambda *_: None, [], [])
 plant.setup(0.0, 100.0)

@@ -19,7 +19,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from ..guidance.docking import DockingPlan, plan_docking_path  # noqa: E402
-from ..guidance.figures import _chart, _plot_nodes, _plot_obstacles, _save  # noqa: E402
+from ..guidance.figures import _DPI, _plot_nodes, _plot_obstacles, _save  # noqa: E402
 from ..guidance.geometry import DockingGeometry  # noqa: E402
 from ..guidance.obstacles import parse_obstacles  # noqa: E402
 from ..guidance.params import GuidanceParams, parse_waypoints  # noqa: E402
@@ -113,23 +113,59 @@ def draw_docking(data: pd.DataFrame, params: GuidanceParams, out_dir: Path, plan
 def _arrival_text(arrival: Arrival | None) -> str:
     if arrival is None:
         return "did not reach the docking plane"
-    return (f"at the dock (t = {arrival.time:.1f} s): lateral {arrival.lateral * 100:.3f} cm, vertical "
-            f"{arrival.vertical * 100:.3f} cm, heading {math.degrees(arrival.dpsi):.3f} deg, pitch "
-            f"{math.degrees(arrival.dtheta):.3f} deg, u = {arrival.speed:.2f} m/s")
+    return (f"at the dock (t = {arrival.time:.1f} s): lateral {_fixed(arrival.lateral * 100, 3)} cm, vertical "
+            f"{_fixed(arrival.vertical * 100, 3)} cm, heading {_fixed(math.degrees(arrival.dpsi), 3)} deg, pitch "
+            f"{_fixed(math.degrees(arrival.dtheta), 3)} deg, u = {arrival.speed:.2f} m/s")
+
+
+def _two_lines(text: str) -> str:
+    """A long title line broken at the comma nearest its middle."""
+    commas = [i for i, c in enumerate(text) if c == ","]
+    if len(text) < 60 or not commas:
+        return text
+    cut = min(commas, key=lambda i: abs(i - len(text) / 2))
+    return text[:cut + 1] + "\n" + text[cut + 2:]
+
+
+def _fixed(value: float, digits: int) -> str:
+    """The value with this many decimals; one that rounds to zero prints as 0, never as -0.000."""
+    text = f"{value:.{digits}f}"
+    return text[1:] if text.startswith("-") and float(text) == 0.0 else text
 
 
 def _top_view(track: np.ndarray, path: np.ndarray, params: GuidanceParams, geometry: DockingGeometry,
               out_dir: Path, summary: str) -> Path:
-    """Figs. 5.5/5.6: the vehicle's path beside the predefined path, on |Q| of the stage-2 field."""
-    fig, ax = plt.subplots(figsize=(10, 7))
+    fig = top_view_figure(track, path, params, geometry, summary)
+    path_png = out_dir / "docking_path.png"
+    fig.savefig(path_png, dpi=_DPI)
+    plt.close(fig)
+    return path_png
+
+
+def top_view_figure(track: np.ndarray, path: np.ndarray, params: GuidanceParams, geometry: DockingGeometry,
+                    summary: str) -> plt.Figure:
+    """Figs. 5.5/5.6: the vehicle's path beside the predefined path, on |Q| of the stage-2 field.
+
+    North is up and both axes have one scale, so the data decide the chart's width; the
+    figure is cut to it, with the field's colour scale and the legend beside the chart,
+    where they cover none of it."""
     pad = 60.0
     east = (min(track[:, 1].min(), path[:, 1].min(), geometry.nodes[:, 1].min()) - pad,
             max(track[:, 1].max(), path[:, 1].max(), geometry.nodes[:, 1].max()) + pad)
     north = (min(track[:, 0].min(), path[:, 0].min()) - pad, max(track[:, 0].max(), path[:, 0].max()) + pad)
+    chart_h = 6.0  # inches
+    chart_w = min(max(chart_h * (east[1] - east[0]) / (north[1] - north[0]), 2.5), 11.0)
+    left, gap, bar, legend_w, right, top, bottom = 0.9, 0.15, 0.18, 1.6, 0.15, 0.95, 0.6
+    width = max(left + chart_w + gap + bar + 0.8 + legend_w + right, 5.8)  # the title's widest line
+    height = chart_h + top + bottom
+    fig = plt.figure(figsize=(width, height))
+    ax = fig.add_axes((left / width, bottom / height, chart_w / width, chart_h / height))
+    scale = fig.add_axes(((left + chart_w + gap) / width, bottom / height, bar / width, chart_h / height))
     e, n = np.meshgrid(np.linspace(*east, 200), np.linspace(*north, 200))
     q = np.stack([n, e], axis=-1)
     level = field_norm(q, geometry.nodes[:, :2], params.weights_stage2)
-    ax.contourf(e, n, level, levels=30, cmap="Blues_r", alpha=0.6)
+    shading = ax.contourf(e, n, level, levels=30, cmap="Blues_r", alpha=0.6)
+    fig.colorbar(shading, cax=scale).set_label("|Q|, stage-2 vector field", fontsize=8)
     ax.add_patch(plt.Circle((geometry.dock[1], geometry.dock[0]), geometry.region_radius, fill=False, ls=":",
                             color="0.3", label="docking region, 2D"))
     _plot_obstacles(ax, parse_obstacles(params.obstacles_json))
@@ -137,11 +173,16 @@ def _top_view(track: np.ndarray, path: np.ndarray, params: GuidanceParams, geome
     ax.plot(track[:, 1], track[:, 0], "-", color="tab:red", lw=1.0, label="AUV")
     ax.plot(track[0, 1], track[0, 0], "o", mfc="white", mec="black", ms=7, label="start")
     _plot_nodes(ax, geometry.nodes)
-    _chart(ax, f"Path following with LOS guidance (cf. thesis figs. 5.5-5.6)\n{summary}")
+    ax.set_xlabel("y, east [m]")
+    ax.set_ylabel("x, north [m]")
+    ax.set_aspect("equal", adjustable="datalim" if chart_w in (2.5, 11.0) else "box")
     ax.set_xlim(*east)
     ax.set_ylim(*north)
-    ax.legend(loc="best", fontsize=8)
-    return _save(fig, out_dir, "docking_path.png", margins=(0.9, 0.2, 0.55, 0.6))
+    fig.suptitle(f"Path following with LOS guidance (cf. thesis figs. 5.5-5.6)\n{_two_lines(summary)}", fontsize=10,
+                 y=1.0 - 0.08 / height, va="top")
+    fig.legend(*ax.get_legend_handles_labels(), loc="upper left", fontsize=8, frameon=False,
+               bbox_to_anchor=((left + chart_w + gap + bar + 0.75) / width, 1.0 - top / height))
+    return fig
 
 
 def _three_d(track: np.ndarray, path: np.ndarray, geometry: DockingGeometry, out_dir: Path, summary: str) -> Path:
@@ -189,12 +230,13 @@ def _panels(t: pd.Series, series: tuple, phase: pd.Series | None, out_dir: Path,
     fig, axes = plt.subplots(len(series), 1, figsize=(10, 2.3 * len(series) + 0.8), sharex=True)
     for ax, (values, label) in zip(axes, series):
         ax.plot(t, values, lw=1.0)
-        ax.set_ylabel(label, fontsize=8)
+        ax.set_ylabel(label, fontsize=9)
+        ax.tick_params(labelsize=8)
         ax.grid(alpha=0.3)
         if phase is not None:
             docking = t[phase.to_numpy() >= 1]
             if len(docking):
                 ax.axvspan(docking.iloc[0], t.iloc[-1], color="tab:green", alpha=0.08)
     axes[0].set_title(title + ("\n(shaded: docking preparation)" if phase is not None else ""), fontsize=9)
-    axes[-1].set_xlabel("time [s]")
+    axes[-1].set_xlabel("time [s]", fontsize=9)
     return _save(fig, out_dir, name, margins=(0.9, 0.2, 0.75, 0.55), row_gap=0.15)

@@ -30,7 +30,20 @@ def summary_frame(campaign: Campaign, records: dict[str, CaseRecord]) -> Any:
 
 
 def plot_summary(summary: Any, campaign: Campaign, path: Path) -> Path:
-    """One panel per main metric and the wall time, one point per case; failed and lost cases shaded red."""
+    """summary.png: `summary_figure`, written."""
+    import matplotlib.pyplot as plt
+
+    fig = summary_figure(summary, campaign)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def summary_figure(summary: Any, campaign: Campaign) -> Any:
+    """One panel per main metric and the wall time, one point per case; failed and lost cases shaded red.
+
+    The cases are categories, not a sequence, so their points are not joined; angles in rad are
+    shown in degrees; the lowest panel of each column names the cases."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -44,20 +57,25 @@ def plot_summary(summary: Any, campaign: Campaign, path: Path) -> Path:
     fig, axes = plt.subplots(nrows, ncols, figsize=(7 * ncols, 2.2 * nrows + 1.2), sharex=True, squeeze=False)
     index = range(len(summary))
     bad = [i for i, ok in enumerate(summary["status"].isin(OK)) if not ok]
-    for ax, column in zip(axes.flat, columns):
-        ax.plot(index, summary[column].astype(float), "o-", ms=4, lw=0.8)
+    panels = list(axes.flat)
+    for ax, column in zip(panels, columns):
+        values, unit = summary[column].astype(float), units.get(column)
+        if unit == "rad":
+            values, unit = values * (180.0 / math.pi), "deg"
+        ax.plot(index, values, "o", ms=4)
         for i in bad:
             ax.axvspan(i - 0.5, i + 0.5, color="tab:red", alpha=0.15)
-        ax.set_ylabel(column + (f" [{units[column]}]" if units.get(column) else ""), fontsize=8)
+        ax.set_ylabel(column + (f" [{unit}]" if unit else ""), fontsize=8)
         ax.grid(alpha=0.3)
-    for ax in list(axes.flat)[len(columns):]:
+    for ax in panels[len(columns):]:
         ax.set_visible(False)
-    for ax in axes[-1]:  # the bottom row carries the case labels; the panels share their x axis
+    for col in range(ncols):  # the lowest panel drawn in each column names the cases
+        lowest = max(row for row in range(nrows) if row * ncols + col < len(columns))
+        ax = axes[lowest][col]
+        ax.tick_params(labelbottom=True)
         if len(summary) <= MAX_LABELLED_CASES:
             ax.set_xticks(list(index), summary["name"], rotation=90, fontsize=7)
         ax.set_xlabel("case")
     fig.suptitle(f"{campaign.name}: {len(summary)} cases, {len(bad)} failed or lost (shaded)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return fig

@@ -113,6 +113,7 @@ def stepped_alone(fmu: Path, make) -> float:
     inst = make("alone", info, extract_fmu(fmu), lambda *_: None, inputs, outputs)
     try:
         inst.setup(0.0, 1e9)
+        inst.enter_initialization()
         inst.exit_initialization()
         k, best = 0, float("inf")
         for batch in range(BATCHES + 5):  # the first five warm up

@@ -213,6 +213,7 @@ def replaying(identifier: str, inputs: dict[str, str], starts: dict[str, float],
         for name, value in starts.items():
             inst.set_start(info.variables[name], value)
         inst.setup(0.0, STOP)
+        inst.enter_initialization()
         buffer = inst.inputs["Real"].values
         buffer[:] = list(values[0])
         inst.push_inputs()

@@ -61,6 +61,7 @@ def replayed(wiring, name: str, data: pd.DataFrame) -> Instance:
     values = data[[source for _, source in links]].to_numpy()
     buffer = inst.inputs["Real"].values
     inst.setup(0.0, T1)
+    inst.enter_initialization()
     buffer[:] = list(values[0])
     inst.push_inputs()
     inst.exit_initialization()

@@ -8,7 +8,10 @@ distribution, in three groups:
 * ``auv_cosim.figures``: a figure set named by ``output.figures``, a function
   ``draw(csv, system, out_dir) -> list[Path]`` called after a run;
 * ``auv_cosim.metrics``: a campaign metric named by a ``[metrics]`` key, an
-  object with the `MetricKind` methods.
+  object with the `MetricKind` methods;
+* ``auv_cosim.fmu_hints``: a function ``hint(path) -> str`` that says how to
+  make an FMU the wiring names and that cannot be read (e.g. the command that
+  builds it), or "" if the FMU is none of the application's.
 
 Entry points are loaded by name and only when asked for, so a run that uses no
 application feature imports no application code (docs/plugins.md).
@@ -20,7 +23,7 @@ from functools import cache
 from importlib.metadata import EntryPoint, entry_points
 from typing import Any, Protocol
 
-GROUPS = ("commands", "figures", "metrics")
+GROUPS = ("commands", "figures", "metrics", "fmu_hints")
 
 
 class MetricKind(Protocol):
@@ -58,3 +61,12 @@ def names(group: str) -> tuple[str, ...]:
 def load(group: str, name: str) -> Any:
     """The object registered under a name; KeyError if there is none."""
     return _registered(group)[name].load()
+
+
+def fmu_hint(path: Any) -> str:
+    """What the applications say about an unreadable FMU at path: the first hint given, or ""."""
+    for name in names("fmu_hints"):
+        hint = load("fmu_hints", name)(path)
+        if hint:
+            return hint
+    return ""

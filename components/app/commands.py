@@ -11,6 +11,14 @@ from auv_cosim.orchestrator.exits import EXIT_FAILED, EXIT_OK
 from auv_cosim.orchestrator.errors import UserError
 
 
+_OURS = ("AuvPlant", "AuvController", "AuvGuidance")  # what `auv-cosim build` makes, into fmus/
+
+
+def missing_fmu_hint(path: Path) -> str:
+    """The master's hint for an unreadable FMU (orchestrator/plugins.py): ours are built, not shipped."""
+    return "run `auv-cosim build` first" if path.parent.name == "fmus" and path.stem in _OURS else ""
+
+
 def register_build(sub: Any, common: argparse.ArgumentParser) -> None:
     build = sub.add_parser("build", parents=[common], help="build the FMUs of components/ with pythonfmu",
                            description="Build AuvPlant, AuvController and AuvGuidance (or the named ones, or a "

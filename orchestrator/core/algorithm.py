@@ -31,8 +31,8 @@ from operator import itemgetter
 from typing import Any
 
 from ..errors import SimulationError
-from ..slaves.fmi2 import Instance
 from ..slaves.buffers import fast_view
+from ..slaves.protocol import TERMINATE, Slave as Instance
 from .loops import LoopStatistics, Relaxation
 from .system import System
 
@@ -224,7 +224,7 @@ class Master:
             for push in self._pushes_before_step:
                 push()
             h = self.h if k + 1 < self.steps else self.experiment.span(k)
-            terminated = [inst for inst in self.order if inst.do_step(t, h) == 2]
+            terminated = [inst for inst in self.order if inst.do_step(t, h) is TERMINATE]
             if not terminated:
                 for call in self._exchange_calls:
                     call()
@@ -234,7 +234,7 @@ class Master:
             for inst in self.order:
                 if not k % self.multiple[inst.name]:
                     inst.push_inputs()
-                    if inst.do_step(t, self._span(inst, k)) == 2:
+                    if inst.do_step(t, self._span(inst, k)) is TERMINATE:
                         return [inst]
                 if self._completes(inst, k):
                     inst.pull_outputs()
@@ -252,7 +252,7 @@ class Master:
             if self.delayed or not inst.feedthrough:  # else set in the last exchange
                 inst.push_inputs()
         for inst in due:
-            if inst.do_step(t, self._span(inst, k)) == 2:
+            if inst.do_step(t, self._span(inst, k)) is TERMINATE:
                 terminated.append(inst)
         if terminated:
             return terminated
@@ -277,7 +277,7 @@ class Master:
         inputs it was taken with equal (to the loop tolerance) those the outputs give at t_k+1, the
         inputs relaxed between repetitions as in `_settle`: the inputs held over the step are then
         those of its end, an implicit coupling. Every instance steps every step (system.py)."""
-        saved = [(inst, inst.get_state()) for inst in self.order if hasattr(inst, "get_state")]
+        saved = [(inst, inst.get_state()) for inst in self.order if inst.can_get_state]
         end = self.experiment.time(k + 1)
         real = [i for i, is_real in enumerate(self.input_is_real) if is_real]
         slots = [(self.instances[c].inputs["Real"].values, self.instances[c].inputs["Real"].names.index(n))
@@ -288,7 +288,7 @@ class Master:
             for repetitions in range(1, self.experiment.loop_iterations + 1):
                 for inst in self.order:
                     inst.push_inputs()
-                terminated = [inst for inst in self.order if inst.do_step(t, self._span(inst, k)) == 2]
+                terminated = [inst for inst in self.order if inst.do_step(t, self._span(inst, k)) is TERMINATE]
                 if terminated:
                     return terminated
                 self.exchange(end)

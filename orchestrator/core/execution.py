@@ -120,6 +120,7 @@ def run(wiring: Wiring, out_dir: Path, progress: bool = False, say: Callable[[st
             events = ScheduledEvents(system.events, instances, 1e-6 * e.step)
             for name, inst in instances.items():
                 inst.setup(e.start, master.stop_time(inst))
+                inst.enter_initialization()
             events.apply_due(e.start)
             master.initialize()
             for inst in instances.values():

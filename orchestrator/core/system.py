@@ -12,9 +12,9 @@ from __future__ import annotations
 import fnmatch
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
+from .. import plugins
 from ..errors import UserError, WiringError, did_you_mean, with_article
 from ..slaves.python_component import describe
 from ..slaves.sources import read_source
@@ -65,14 +65,10 @@ def load_infos(wiring: Wiring) -> dict[str, FmuInfo]:
             check_binary(infos[name])
         except UserError as exc:
             raise WiringError(str(wiring.source), f"components.{name}.fmu", str(exc),
-                              "run `auv-cosim build` first" if _is_ours(component.fmu) else "") from None
+                              plugins.fmu_hint(component.fmu)) from None
     for name, source in wiring.sources.items():  # signal sources take part like FMUs (orchestrator/slaves/sources.py)
         infos[name] = read_source(source, wiring.source)[0]
     return infos
-
-
-def _is_ours(path: Path) -> bool:
-    return path.parent.name == "fmus" and path.stem in ("AuvPlant", "AuvController", "AuvGuidance")
 
 
 def resolve(wiring: Wiring, infos: dict[str, FmuInfo]) -> System:

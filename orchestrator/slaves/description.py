@@ -39,6 +39,7 @@ class Variable:
     declared_type: str | None = None
     items: tuple[tuple[str, int], ...] = ()  # an Enumeration's (name, value) pairs, in declaration order
     fmi_type: str = ""  # an FMI 3.0 variable's own type (Float32, UInt16, ...); `type` is the kind exchanged
+    initial: str | None = None  # exact, approx or calculated, as declared (None: not given)
 
 
 @dataclass(frozen=True)
@@ -65,7 +66,8 @@ class FmuInfo:
     model_description: Any = None
     assumed_feedthrough: frozenset[str] = frozenset()  # outputs without declared dependencies
     fmi_version: str = "2.0"
-
+    can_get_state: bool = False  # canGetAndSetFMUstate
+    can_handle_variable_step: bool = True  # canHandleVariableCommunicationStepSize (a source's: any step)
 
     def names(self, causality: str) -> list[str]:
         return [v.name for v in self.variables.values() if v.causality == causality]
@@ -94,9 +96,19 @@ def info_from_description(path: Path, md: Any) -> FmuInfo:
         raise UserError(f"{path}: FMI {md.fmiVersion} FMU; auv-cosim runs FMI 2.0 and 3.0 co-simulation FMUs")
     if md.coSimulation is None:
         raise UserError(f"{path}: model-exchange only; auv-cosim needs a co-simulation FMU")
+    variables = _variables(md)
+    feedthrough, assumed = _feedthrough(md, variables)
+    cs = md.coSimulation
+    return FmuInfo(path, cs.modelIdentifier, md.modelName, md.guid, md.generationTool or "",
+                   md.description or "", variables, feedthrough, _units(md), _default_experiment(md), md,
+                   frozenset(assumed), md.fmiVersion, bool(cs.canGetAndSetFMUstate),
+                   bool(cs.canHandleVariableCommunicationStepSize))
 
+
+def _variables(md: Any) -> dict[str, Variable]:
     variables: dict[str, Variable] = {}
-    kinds = FMI3_KINDS if md.fmiVersion == "3.0" else {t: t for t in TYPES}
+    fmi3 = md.fmiVersion == "3.0"
+    kinds = FMI3_KINDS if fmi3 else {t: t for t in TYPES}
     for v in md.modelVariables:
         if v.type not in kinds:  # FMI 3.0 Binary and Clock: no kind of value the master exchanges
             continue
@@ -105,8 +117,15 @@ def info_from_description(path: Path, md: Any) -> FmuInfo:
         items = tuple((i.name, int(i.value)) for i in declared.items) if v.type == "Enumeration" and declared else ()
         variables[v.name] = Variable(v.name, v.valueReference, kinds[v.type], v.causality, v.variability, unit,
                                      v.start, v.description or "", declared.name if declared is not None else None,
-                                     items, v.type if md.fmiVersion == "3.0" else "")
+                                     items, v.type if fmi3 else "", v.initial)
+    return variables
+
+
+def _feedthrough(md: Any, variables: dict[str, Variable]) -> tuple[dict[str, tuple[str, ...]], set[str]]:
+    """Each output's direct dependencies among the inputs, and the outputs that declare none
+    (assumed to depend on every input)."""
     inputs = tuple(name for name, v in variables.items() if v.causality == "input")
+    is_input = set(inputs)
     feedthrough, assumed = {}, set()
     listed = {u.variable.name: u for u in md.outputs}
     for name in (name for name, v in variables.items() if v.causality == "output"):
@@ -115,21 +134,27 @@ def info_from_description(path: Path, md: Any) -> FmuInfo:
             feedthrough[name] = inputs  # no information: assume it depends on every input
             assumed.add(name)
         else:
-            feedthrough[name] = tuple(d.name for d in unknown.dependencies if d.name in inputs)
+            feedthrough[name] = tuple(d.name for d in unknown.dependencies if d.name in is_input)
+    return feedthrough, assumed
+
+
+def _units(md: Any) -> dict[str, Unit]:
     units = {}
     for u in md.unitDefinitions:
         b = u.baseUnit
         units[u.name] = (Unit((b.kg, b.m, b.s, b.A, b.K, b.mol, b.cd, b.rad), b.factor, b.offset)
                          if b is not None else Unit((0,) * 8, 1.0, 0.0))
+    return units
+
+
+def _default_experiment(md: Any) -> dict[str, float]:
     experiment = {}
     if md.defaultExperiment is not None:
         for key in ("startTime", "stopTime", "stepSize", "tolerance"):
             value = getattr(md.defaultExperiment, key)
             if value is not None:
                 experiment[key] = float(value)
-    return FmuInfo(path, md.coSimulation.modelIdentifier, md.modelName, md.guid, md.generationTool or "",
-                   md.description or "", variables, feedthrough, units, experiment, md, frozenset(assumed),
-                   md.fmiVersion)
+    return experiment
 
 
 # The first bytes of a shared library that this platform's loader takes (ELF, Mach-O, PE)

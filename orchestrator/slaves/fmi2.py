@@ -19,25 +19,26 @@ from fmpy import calloc, free
 from ..errors import SimulationError
 from .buffers import ACCESSOR, make_buffers
 from .description import TYPES, FmuInfo, Variable
-from .status import STATUS, _PYTHONFMU_EXCEPTION, fmu_message
+from .protocol import COMPLETE, TERMINATE, StepResult
+from .status import DISCARD, ERROR, FATAL, STATUS, WARNING, _PYTHONFMU_EXCEPTION, fmu_message
 
 fmi2LastSuccessfulTime, fmi2Terminated = 2, 3  # fmi2StatusKind
 
 
 class Instance:
-    """One running FMU instance with prepared, batched I/O.
+    """One running FMU instance with prepared, batched I/O: a `Slave` (protocol.py).
 
     ``inputs[type]`` and ``outputs[type]`` hold the variables the master
     exchanges, for each of the five types; their ``values`` are read and
-    written in place (ctypes arrays, a list of str for String). The calls
-    the master makes: set_start, setup, exit_initialization, push_inputs,
-    pull_outputs, do_step, last_successful_time (after a discard with a
-    request to terminate), terminate and close; reset prepares the instance for another run.
+    written in place (ctypes arrays, a list of str for String). Beyond the
+    protocol, terminate and reset serve the instance pool (orchestrator/core/pool.py).
     """
 
     def __init__(self, name: str, info: FmuInfo, unzip_dir: Path, on_log: Callable[[str, str, int, str], None],
                  inputs: list[Variable], outputs: list[Variable]) -> None:
         self.name, self.info = name, info
+        self.can_get_state = info.can_get_state
+        self.can_handle_variable_step = info.can_handle_variable_step
         self.failed_fatally = False
         self._terminated = False
         self.feedthrough = False  # set by the master: an output depends directly on a connected input
@@ -70,21 +71,21 @@ class Instance:
     def _on_log(self, env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
         text = message.decode("utf-8", "replace") if message else ""
         self.messages.append((status, text))
-        self.errors_logged += status >= 3
+        self.errors_logged += status >= ERROR
         self._log(self.name, STATUS[status] if 0 <= status < len(STATUS) else str(status), status, fmu_message(text))
 
     def _call(self, what: str, action: Callable[[], Any]) -> Any:
         try:
             return action()
         except FMICallException as exc:
-            self.failed_fatally = exc.status >= 4
+            self.failed_fatally = exc.status >= FATAL
             raise self.error(what, exc.status) from None
         except Exception as exc:  # fmpy raises a bare Exception when instantiation fails
             raise SimulationError(f"{self.name}: {what} failed: {exc}{self._last_message()}", self.name) from None
 
     def _last_message(self) -> str:
         """The FMU's last word, preferring its own message to pythonfmu's report of the exception."""
-        errors = [text for status, text in self.messages if status >= 3]
+        errors = [text for status, text in self.messages if status >= ERROR]
         own = [text for text in errors if not _PYTHONFMU_EXCEPTION.match(text)]
         chosen = (own or errors or [text for _, text in self.messages])[-1:]
         return f" -- FMU says: {fmu_message(chosen[0])}" if chosen else ""
@@ -103,6 +104,8 @@ class Instance:
 
     def setup(self, start: float, stop: float) -> None:
         self._call("fmi2SetupExperiment", lambda: self.fmu.setupExperiment(startTime=start, stopTime=stop))
+
+    def enter_initialization(self) -> None:
         self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
 
     def exit_initialization(self) -> None:
@@ -113,29 +116,29 @@ class Instance:
     def push_inputs(self) -> None:
         for function, component, refs, size, values in self._pushes:
             status = function(component, refs, size, values)
-            if status > 1:
-                self.failed_fatally = status >= 4
+            if status > WARNING:
+                self.failed_fatally = status >= FATAL
                 raise self.error(function.__name__, status)
 
     def pull_outputs(self) -> None:
         for function, component, refs, size, values in self._pulls:
             status = function(component, refs, size, values)
-            if status > 1:
-                self.failed_fatally = status >= 4
+            if status > WARNING:
+                self.failed_fatally = status >= FATAL
                 raise self.error(function.__name__, status)
 
-    def do_step(self, t: float, h: float) -> int:
-        """fmi2DoStep; returns the status (0 ok, 1 warning); raises on anything worse,
-        except a discard that comes with the FMU's request to terminate (returns 2).
-        A discard with an error logged during the step is a failure: pythonfmu
-        reports a failed step as discard plus 'terminated'."""
+    def do_step(self, t: float, h: float) -> StepResult:
+        """fmi2DoStep: COMPLETE after ok or warning; raises on anything worse, except a
+        discard that comes with the FMU's request to terminate (TERMINATE). A discard
+        with an error logged during the step is a failure: pythonfmu reports a failed
+        step as discard plus 'terminated'."""
         errors_before = self.errors_logged
         status = self._doStep(self._component, t, h, 1)
-        if status <= 1:
-            return status
-        if status == 2 and self.errors_logged == errors_before and self._wants_to_terminate():
-            return 2
-        self.failed_fatally = status >= 4
+        if status <= WARNING:  # fmi2OK, fmi2Warning
+            return COMPLETE
+        if status == DISCARD and self.errors_logged == errors_before and self._wants_to_terminate():
+            return TERMINATE
+        self.failed_fatally = status >= FATAL
         raise self.error("fmi2DoStep", status, t)
 
     def get_state(self) -> Any:

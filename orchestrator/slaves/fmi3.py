@@ -22,6 +22,8 @@ from ..errors import SimulationError
 from .description import FmuInfo, Variable
 from .fmi2 import Instance
 from .buffers import _Buffers, _StringBuffers
+from .protocol import COMPLETE, TERMINATE, StepResult
+from .status import DISCARD, FATAL, WARNING
 
 _C = {"Float64": ctypes.c_double, "Float32": ctypes.c_float, "Boolean": ctypes.c_bool, "String": ctypes.c_char_p,
       "Enumeration": ctypes.c_int64, "Int8": ctypes.c_int8, "Int16": ctypes.c_int16, "Int32": ctypes.c_int32,
@@ -58,9 +60,12 @@ class Instance3(Instance):
     def __init__(self, name: str, info: FmuInfo, unzip_dir: Path, on_log: Callable[[str, str, int, str], None],
                  inputs: list[Variable], outputs: list[Variable]) -> None:
         self.name, self.info = name, info
+        self.can_get_state = False  # iterative coupling takes FMI 2.0 FMUs only (core/system.py)
+        self.can_handle_variable_step = info.can_handle_variable_step
         self.failed_fatally = False
         self.feedthrough = False
         self.errors_logged = 0
+        self._times = (0.0, 0.0)
         self.messages: list[tuple[int, str]] = []
         self._log = on_log
         self._last_time: float | None = None
@@ -99,6 +104,11 @@ class Instance3(Instance):
         self._call(f"setting {variable.name}", lambda: setter([variable.value_reference], [value]))
 
     def setup(self, start: float, stop: float) -> None:
+        """FMI 3.0 has no fmi2SetupExperiment: the times go with fmi3EnterInitializationMode."""
+        self._times = (start, stop)
+
+    def enter_initialization(self) -> None:
+        start, stop = self._times
         self._call("fmi3EnterInitializationMode",
                    lambda: self.fmu.enterInitializationMode(startTime=start, stopTime=stop))
 
@@ -106,8 +116,8 @@ class Instance3(Instance):
         self._call("fmi3ExitInitializationMode", self.fmu.exitInitializationMode)
 
     def _check(self, function: Any, status: int) -> None:
-        if status > 1:
-            self.failed_fatally = status >= 4
+        if status > WARNING:
+            self.failed_fatally = status >= FATAL
             raise self.error(function.__name__, status)
 
     def push_inputs(self) -> None:
@@ -126,20 +136,20 @@ class Instance3(Instance):
             for i, value in zip(group.positions, group.values):
                 values[i] = (value or b"").decode("utf-8", "replace") if group.string else value
 
-    def do_step(self, t: float, h: float) -> int:
-        """fmi3DoStep; 2 when the FMU asks to end the simulation (terminateSimulation), after which
+    def do_step(self, t: float, h: float) -> StepResult:
+        """fmi3DoStep; TERMINATE when the FMU asks to end the simulation (terminateSimulation), after which
         `last_successful_time` says where it stopped. Event handling and early return are not asked
         for at instantiation, so an FMU must not use them."""
         event, terminate, early, last = ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double()
         errors_before = self.errors_logged
         status = self._doStep(self._component, t, h, True, ctypes.byref(event), ctypes.byref(terminate),
                               ctypes.byref(early), ctypes.byref(last))
-        if status <= 2 and terminate.value and self.errors_logged == errors_before:
+        if status <= DISCARD and terminate.value and self.errors_logged == errors_before:
             self._last_time = last.value
-            return 2
-        if status <= 1:
-            return status
-        self.failed_fatally = status >= 4
+            return TERMINATE
+        if status <= WARNING:
+            return COMPLETE
+        self.failed_fatally = status >= FATAL
         raise self.error("fmi3DoStep", status, t)
 
     def last_successful_time(self) -> float | None:

@@ -16,8 +16,8 @@ signal or exit status, kills the worker, and lives on to close the CSV.
 
 The protocol is generic over `Instance`: buffers of any fixed-size ctypes
 type travel through the shared block, others (pointers such as strings) are
-pickled with the command, and every other public method of `Instance` is
-forwarded by name.
+pickled with the command, and each other call of the `Slave` protocol is a
+CALL naming the method, which the worker calls on its `Instance`.
 """
 
 from __future__ import annotations
@@ -38,12 +38,14 @@ from typing import Any, Callable
 from ..errors import Interrupted, SimulationError
 from .description import FmuInfo, Variable, read_fmu
 from .fmi2 import Instance
+from .protocol import COMPLETE, TERMINATE, StepResult
 
 _COMMAND = struct.Struct("<BBddI")  # op, flags, t, h, payload length
 _REPLY = struct.Struct("<BiI")  # kind, status, payload length
 OPEN, CALL, STEP, PULL, CLOSE = range(5)
 PUSH = 1  # flag: take the inputs from the shared block and set them first
 OK, FAILED, BROKEN = range(3)  # reply kinds: result, SimulationError, a bug in the worker
+_STEP_RESULTS = (COMPLETE, TERMINATE)  # a step's result on the wire: its index here
 # what the worker is doing, written to the block's first byte before each FMI call
 PHASES = ("fmi2Instantiate", "fmi2Set* (inputs)", "fmi2DoStep", "fmi2Get* (outputs)", "a set-up call",
           "fmi2Terminate/fmi2FreeInstance")
@@ -51,6 +53,9 @@ _PHASE_SET, _PHASE_STEP, _PHASE_GET, _PHASE_CALL, _PHASE_CLOSE = range(1, 6)
 _HEADER = 8  # bytes before the first buffer
 _POINTER_CODES = "zZP"  # ctypes simple types that hold pointers: cannot cross a process boundary
 
+# the calls IsolatedInstance sends by name: the worker calls nothing else
+_FORWARDED = {name: name for name in ("set_start", "setup", "enter_initialization", "exit_initialization",
+                                      "last_successful_time", "get_state", "set_state", "free_state")}
 START_ALLOWANCE = 30.0  # s a worker may take to start (Python, fmpy) on top of the call time limit
 _busy = 0  # > 0 while the master waits for a worker: a stop signal may then interrupt at once
 _pending_stop = 0  # a stop signal the run has noted and not acted on yet (orchestrator/core/stopping.py)
@@ -94,13 +99,16 @@ def _layout(buffers: dict[str, Any], offset: int) -> tuple[list[tuple[str, list[
 
 
 class IsolatedInstance:
-    """An `Instance` running in a worker process (same public interface)."""
+    """An `Instance` running in a worker process: a `Slave` (protocol.py)."""
 
     def __init__(self, name: str, info: FmuInfo, unzip_dir: Path, on_log: Callable[[str, str, int, str], None],
                  inputs: list[Variable], outputs: list[Variable], call_timeout: float | None = None) -> None:
         self.name, self.info = name, info
+        self.can_get_state = info.can_get_state
+        self.can_handle_variable_step = info.can_handle_variable_step
         self.feedthrough = False
         self.failed_fatally = False
+        self.messages: list[tuple[int, str]] = []
         self._log = on_log
         self._timeout = call_timeout
         self._now = 0.0
@@ -126,20 +134,24 @@ class IsolatedInstance:
         self._opened = True
         layout_in, layout_out, size = self._receive(0, START_ALLOWANCE)[1]
         self._block = mmap.mmap(self._memfd, size)
-        self.inputs = {k: _Shared(n, c, self._block, o, v) for k, n, c, o, v in layout_in}
-        self.outputs = {k: _Shared(n, c, self._block, o, v) for k, n, c, o, v in layout_out}
-        self._copy_in = [(b.shared, b.values, b.nbytes) for b in self.inputs.values() if b.shared is not None]
-        self._copy_out = [(b.values, b.shared, b.nbytes) for b in self.outputs.values() if b.shared is not None]
-        self._pickled_in = [b for b in self.inputs.values() if b.shared is None]
-        self._pickled_out = [b for b in self.outputs.values() if b.shared is None]
+        self._inputs = {k: _Shared(n, c, self._block, o, v) for k, n, c, o, v in layout_in}
+        self._outputs = {k: _Shared(n, c, self._block, o, v) for k, n, c, o, v in layout_out}
+        self._copy_in = [(b.shared, b.values, b.nbytes) for b in self._inputs.values() if b.shared is not None]
+        self._copy_out = [(b.values, b.shared, b.nbytes) for b in self._outputs.values() if b.shared is not None]
+        self._pickled_in = [b for b in self._inputs.values() if b.shared is None]
+        self._pickled_out = [b for b in self._outputs.values() if b.shared is None]
 
-    def __getattr__(self, attribute: str) -> Any:
-        if attribute in ("inputs", "outputs") and not self.__dict__.get("_opened", True):
+    @property
+    def inputs(self) -> dict[str, _Shared]:
+        if not self._opened:
             self._open()
-            return self.__dict__[attribute]
-        if attribute.startswith("_") or not callable(getattr(Instance, attribute, None)):
-            raise AttributeError(attribute)
-        return lambda *args: self._forward(attribute, args)
+        return self._inputs
+
+    @property
+    def outputs(self) -> dict[str, _Shared]:
+        if not self._opened:
+            self._open()
+        return self._outputs
 
     # -- the wire -------------------------------------------------------------
 
@@ -173,6 +185,7 @@ class IsolatedInstance:
             return status, None
         logs, result = payload
         for entry in logs:
+            self.messages.append((entry[2], entry[3]))
             self._log(*entry)
         if kind == FAILED:
             message, component, time, fatal = result
@@ -198,11 +211,11 @@ class IsolatedInstance:
         return data
 
     def _call_name(self, phase: int) -> str:
-        block = self.__dict__.get("_block")
+        block = getattr(self, "_block", None)
         return PHASES[phase if block is None else block[0]]
 
     def _at(self) -> str:
-        return "" if self.__dict__.get("_block") is None else f" at t={self._now:g} s"
+        return "" if getattr(self, "_block", None) is None else f" at t={self._now:g} s"
 
     def _death(self, phase: int) -> SimulationError:
         call = self._call_name(phase)
@@ -221,16 +234,40 @@ class IsolatedInstance:
             self._process.kill()
         self._process.wait()
 
-    # -- the interface of Instance ------------------------------------------------
+    # -- the Slave protocol ---------------------------------------------------------
 
-    def _forward(self, method: str, args: tuple[Any, ...]) -> Any:
+    def _forward(self, method: str, *args: Any) -> Any:
+        """Call the worker's Instance's method of this name (one of _FORWARDED)."""
         if not self._opened:
             self._open()
-        if method == "setup":
-            self._now = args[0]
         self._send(CALL, self._push, self._now, 0.0, (method, args, self._strings()))
         self._push, self._fresh = 0, False
         return self._receive(_PHASE_CALL)[1]
+
+    def set_start(self, variable: Variable, value: Any) -> None:
+        self._forward("set_start", variable, value)
+
+    def setup(self, start: float, stop: float) -> None:
+        self._now = start
+        self._forward("setup", start, stop)
+
+    def enter_initialization(self) -> None:
+        self._forward("enter_initialization")
+
+    def exit_initialization(self) -> None:
+        self._forward("exit_initialization")
+
+    def last_successful_time(self) -> float | None:
+        return self._forward("last_successful_time")
+
+    def get_state(self) -> Any:
+        return self._forward("get_state")
+
+    def set_state(self, saved: Any) -> None:
+        self._forward("set_state", saved)
+
+    def free_state(self, saved: Any) -> None:
+        self._forward("free_state", saved)
 
     def push_inputs(self) -> None:
         for shared, values, nbytes in self._copy_in:
@@ -255,15 +292,16 @@ class IsolatedInstance:
         for buf, values in zip(self._pickled_out, strings):
             buf.values[:] = values
 
-    def do_step(self, t: float, h: float) -> int:
+    def do_step(self, t: float, h: float) -> StepResult:
         self._now = t
         self._send(STEP, self._push, t, h, self._strings())
         self._push, self._fresh = 0, False
         status, pulled = self._receive(_PHASE_STEP)
         self._now = t + h
         self._take(pulled)
-        self._fresh = status != 2
-        return status
+        result = _STEP_RESULTS[status]
+        self._fresh = result is COMPLETE
+        return result
 
     def close(self) -> None:
         if self._process.returncode is None and not self._broken:
@@ -276,9 +314,10 @@ class IsolatedInstance:
         self._stop_worker()
         for fd in (self._cmd, self._reply_fd, self._memfd):
             os.close(fd)
-        self.inputs = self.outputs = {}
+        self._inputs = self._outputs = {}
+        self._opened = True
         self._copy_in = self._copy_out = []
-        block = self.__dict__.pop("_block", None)
+        block, self._block = getattr(self, "_block", None), None
         if block is not None:
             try:
                 block.close()
@@ -286,7 +325,7 @@ class IsolatedInstance:
                 pass
 
     def __del__(self) -> None:
-        process = self.__dict__.get("_process")
+        process = getattr(self, "_process", None)
         if process is not None and process.poll() is None:
             process.kill()
 
@@ -308,88 +347,104 @@ def _worker(cmd: int, reply: int, memfd: int) -> None:
     for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(signum, signal.SIG_IGN)  # the master decides; it kills this process when it must
     _die_with_parent()
-    logs: list[tuple[str, str, int, str]] = []
+    _Worker(cmd, reply, memfd).serve()
 
-    def answer(kind: int, status: int, result: Any = None) -> None:
-        payload = pickle.dumps((logs, result)) if logs or result is not None else b""
-        os.write(reply, _REPLY.pack(kind, status, len(payload)) + payload)
-        logs.clear()
 
-    def command() -> tuple[int, int, float, float, Any]:
-        head = _read_exactly(cmd, _COMMAND.size)
+class _Worker:
+    """The worker's side of the wire: one `Instance`, its buffers mapped onto the shared block."""
+
+    def __init__(self, cmd: int, reply: int, memfd: int) -> None:
+        self.cmd, self.reply = cmd, reply
+        self.logs: list[tuple[str, str, int, str]] = []
+        _, _, _, _, (name, path, unzip_dir, inputs, outputs) = self.command()
+        try:
+            self.inst = Instance(name, read_fmu(Path(path)), Path(unzip_dir), lambda *entry: self.logs.append(entry),
+                                 inputs, outputs)
+            layout_in, end = _layout(self.inst.inputs, _HEADER)
+            layout_out, end = _layout(self.inst.outputs, end)
+            os.ftruncate(memfd, end)
+            self.block = mmap.mmap(memfd, end)
+            self.answer(OK, 0, (layout_in, layout_out, end))
+        except SimulationError as exc:
+            self.answer(FAILED, 0, (str(exc), exc.component, exc.time, False))
+            os._exit(0)
+        self.moves_in = [(b.values, self._shared(b, o), ctypes.sizeof(b.values))
+                         for (_, _, _, o, _), b in zip(layout_in, self.inst.inputs.values()) if o is not None]
+        self.moves_out = [(self._shared(b, o), b.values, ctypes.sizeof(b.values))
+                          for (_, _, _, o, _), b in zip(layout_out, self.inst.outputs.values()) if o is not None]
+        self.pickled_in = [b for (_, _, _, o, _), b in zip(layout_in, self.inst.inputs.values()) if o is None]
+        self.pickled_out = [b for (_, _, _, o, _), b in zip(layout_out, self.inst.outputs.values()) if o is None]
+
+    def _shared(self, buf: Any, offset: int) -> Any:
+        return (buf.values._type_ * buf.size).from_buffer(self.block, offset)
+
+    def answer(self, kind: int, status: int, result: Any = None) -> None:
+        payload = pickle.dumps((self.logs, result)) if self.logs or result is not None else b""
+        os.write(self.reply, _REPLY.pack(kind, status, len(payload)) + payload)
+        self.logs.clear()
+
+    def command(self) -> tuple[int, int, float, float, Any]:
+        head = _read_exactly(self.cmd, _COMMAND.size)
         if not head:
             os._exit(0)
         op, flags, t, h, length = _COMMAND.unpack(head)
-        return op, flags, t, h, pickle.loads(_read_exactly(cmd, length)) if length else None
+        return op, flags, t, h, pickle.loads(_read_exactly(self.cmd, length)) if length else None
 
-    _, _, _, _, (name, path, unzip_dir, inputs, outputs) = command()
-    block = mmap.mmap(-1, 1)
-    try:
-        inst = Instance(name, read_fmu(Path(path)), Path(unzip_dir), lambda *entry: logs.append(entry),
-                        inputs, outputs)
-        layout_in, end = _layout(inst.inputs, _HEADER)
-        layout_out, end = _layout(inst.outputs, end)
-        os.ftruncate(memfd, end)
-        block = mmap.mmap(memfd, end)
-        answer(OK, 0, (layout_in, layout_out, end))
-    except SimulationError as exc:
-        answer(FAILED, 0, (str(exc), exc.component, exc.time, False))
-        os._exit(0)
-    moves_in = [(b.values, (b.values._type_ * b.size).from_buffer(block, o), ctypes.sizeof(b.values))
-                for (_, _, _, o, _), b in zip(layout_in, inst.inputs.values()) if o is not None]
-    moves_out = [((b.values._type_ * b.size).from_buffer(block, o), b.values, ctypes.sizeof(b.values))
-                 for (_, _, _, o, _), b in zip(layout_out, inst.outputs.values()) if o is not None]
-    pickled_in = [b for (_, _, _, o, _), b in zip(layout_in, inst.inputs.values()) if o is None]
-    pickled_out = [b for (_, _, _, o, _), b in zip(layout_out, inst.outputs.values()) if o is None]
-
-    def push(strings: Any) -> None:
-        for values, shared, nbytes in moves_in:
+    def push(self, strings: Any) -> None:
+        for values, shared, nbytes in self.moves_in:
             ctypes.memmove(values, shared, nbytes)
-        for buf, values in zip(pickled_in, strings or ()):
+        for buf, values in zip(self.pickled_in, strings or ()):
             buf.values[:] = values
-        block[0] = _PHASE_SET
-        inst.push_inputs()
+        self.block[0] = _PHASE_SET
+        self.inst.push_inputs()
 
-    def pull() -> Any:
+    def pull(self) -> Any:
         """Read the outputs into the block; the strings and the error travel in the reply."""
-        block[0] = _PHASE_GET
+        self.block[0] = _PHASE_GET
         try:
-            inst.pull_outputs()
+            self.inst.pull_outputs()
         except SimulationError as exc:
             return [], (str(exc), exc.component, exc.time)
-        for shared, values, nbytes in moves_out:
+        for shared, values, nbytes in self.moves_out:
             ctypes.memmove(shared, values, nbytes)
-        return ([list(b.values) for b in pickled_out], None) if pickled_out else None
+        return ([list(b.values) for b in self.pickled_out], None) if self.pickled_out else None
 
-    while True:
-        op, flags, t, h, payload = command()
-        try:
-            if op == STEP:
-                if flags & PUSH:
-                    push(payload)
-                block[0] = _PHASE_STEP
-                status = inst.do_step(t, h)
-                pulled = pull() if status != 2 else None
-                answer(OK, status, pulled)
-            elif op == PULL:
-                if flags & PUSH:
-                    push(payload)
-                answer(OK, 0, pull())
-            elif op == CALL:
-                method, args, strings = payload
-                if flags & PUSH:
-                    push(strings)
-                block[0] = _PHASE_CALL
-                answer(OK, 0, getattr(inst, method)(*args))
-            elif op == CLOSE:
-                block[0] = _PHASE_CLOSE
-                inst.close()
-                answer(OK, 0)
-                os._exit(0)
-        except SimulationError as exc:
-            answer(FAILED, 0, (str(exc), exc.component, exc.time, inst.failed_fatally))
-        except Exception as exc:  # a bug of ours: report it rather than die silently
-            answer(BROKEN, 0, f"{type(exc).__name__}: {exc}")
+    def serve(self) -> None:
+        handlers = {STEP: self.step, PULL: self.pull_command, CALL: self.call, CLOSE: self.close}
+        while True:
+            op, flags, t, h, payload = self.command()
+            try:
+                handlers[op](flags, t, h, payload)
+            except SimulationError as exc:
+                self.answer(FAILED, 0, (str(exc), exc.component, exc.time, self.inst.failed_fatally))
+            except Exception as exc:  # a bug of ours: report it rather than die silently
+                self.answer(BROKEN, 0, f"{type(exc).__name__}: {exc}")
+
+    def step(self, flags: int, t: float, h: float, strings: Any) -> None:
+        if flags & PUSH:
+            self.push(strings)
+        self.block[0] = _PHASE_STEP
+        result = self.inst.do_step(t, h)
+        pulled = self.pull() if result is COMPLETE else None
+        self.answer(OK, _STEP_RESULTS.index(result), pulled)
+
+    def pull_command(self, flags: int, t: float, h: float, strings: Any) -> None:
+        if flags & PUSH:
+            self.push(strings)
+        self.answer(OK, 0, self.pull())
+
+    def call(self, flags: int, t: float, h: float, payload: Any) -> None:
+        method, args, strings = payload
+        if flags & PUSH:
+            self.push(strings)
+        self.block[0] = _PHASE_CALL
+        self.answer(OK, 0, getattr(self.inst, _FORWARDED[method])(*args))
+
+    def close(self, flags: int, t: float, h: float, payload: Any) -> None:
+        self.block[0] = _PHASE_CLOSE
+        self.inst.close()
+        self.answer(OK, 0)
+        os._exit(0)
 
 
 def _read_exactly(fd: int, n: int) -> bytes:

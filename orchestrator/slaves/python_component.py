@@ -31,7 +31,8 @@ from fmpy import read_model_description
 
 from ..errors import SimulationError, UserError, did_you_mean, missing_file, one_line, printable
 from .buffers import ACCESSOR, make_buffers
-from .status import STATUS, fmu_message
+from .protocol import COMPLETE, TERMINATE, StepResult
+from .status import ERROR, STATUS, fmu_message
 from .description import FmuInfo, Variable, info_from_description
 
 _INTERFACE = ("to_xml", "do_step", "setup_experiment", "enter_initialization_mode", "exit_initialization_mode",
@@ -98,15 +99,18 @@ def describe(path: Path, name: str) -> FmuInfo:
 
 
 class PythonInstance:
-    """One instance of a Python component, stepped by the master like an FMU instance
-    (fmi2.Instance): its calls, with the values exchanged through the same buffers."""
+    """One instance of a Python component, a `Slave` (protocol.py) like an FMU instance:
+    its calls, with the values exchanged through the same buffers."""
 
     def __init__(self, name: str, info: FmuInfo, cls: type, on_log: Callable[[str, str, int, str], None],
                  inputs: list[Variable], outputs: list[Variable]) -> None:
         self.name, self.info = name, info
+        self.can_get_state = False  # the class's state methods are not driven in process (core/system.py)
+        self.can_handle_variable_step = info.can_handle_variable_step
         self.failed_fatally = False
         self.feedthrough = False
         self._log = on_log
+        self.messages: list[tuple[int, str]] = []  # (status, text) as the slave logged them
         self._errors: list[str] = []  # the messages of status error or worse, as logged
         self.inputs = {t: make_buffers(t, [v for v in inputs if v.type == t]) for t in {v.type for v in inputs}}
         self.outputs = {t: make_buffers(t, [v for v in outputs if v.type == t]) for t in {v.type for v in outputs}}
@@ -134,7 +138,8 @@ class PythonInstance:
             message = queue.pop(0)
             status = int(getattr(message, "status", 0))
             text = fmu_message(str(getattr(message, "msg", message)))
-            if status >= 3:
+            self.messages.append((status, text))
+            if status >= ERROR:
                 self._errors.append(text)
             self._log(self.name, STATUS[status] if 0 <= status < len(STATUS) else str(status), status, text)
 
@@ -144,6 +149,8 @@ class PythonInstance:
 
     def setup(self, start: float, stop: float) -> None:
         self._call("setup_experiment", lambda: self.slave.setup_experiment(start, stop, None))
+
+    def enter_initialization(self) -> None:
         self._call("enter_initialization_mode", self.slave.enter_initialization_mode)
 
     def exit_initialization(self) -> None:
@@ -157,19 +164,29 @@ class PythonInstance:
         for getter, refs, values in self._pulls:
             values[:] = self._call(getter.__name__, lambda: getter(refs))
 
-    def do_step(self, t: float, h: float) -> int:
-        """0 on success; 2 when the slave declines the step (do_step returns False) with no error
-        logged: it asks to stop, as an FMU's discard with terminate does; an error fails the run."""
+    def do_step(self, t: float, h: float) -> StepResult:
+        """COMPLETE on success; TERMINATE when the slave declines the step (do_step returns False)
+        with no error logged: it asks to stop, as an FMU's discard with terminate does; an error
+        fails the run."""
         errors = len(self._errors)
         if self._call("do_step", lambda: self.slave.do_step(t, h), t) is not False:
-            return 0
+            return COMPLETE
         if len(self._errors) == errors:
-            return 2
+            return TERMINATE
         raise SimulationError(f"{self.name}: do_step at t={t:g} s failed -- it says: {self._errors[-1]}",
                               self.name, t)
 
     def last_successful_time(self) -> float | None:
         return None
+
+    def get_state(self) -> Any:
+        raise SimulationError(f"{self.name}: a Python component's state is not saved in process", self.name)
+
+    def set_state(self, saved: Any) -> None:
+        self.get_state()
+
+    def free_state(self, saved: Any) -> None:
+        self.get_state()
 
     def close(self) -> None:
         terminate = getattr(self.slave, "terminate", None)

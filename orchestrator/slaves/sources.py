@@ -30,6 +30,7 @@ from typing import Any
 from ..errors import SimulationError, WiringError
 from .description import FmuInfo, Variable
 from .buffers import make_buffers
+from .protocol import COMPLETE, StepResult
 from ..wiring import Source, Value
 
 _HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[([^\]]*)\])?\s*$")
@@ -135,7 +136,8 @@ def _cell(cell: str, kind: str, path: Path, line: int, column: str) -> Value:
 
 
 class SourceInstance:
-    """A source, stepped by the master like an FMU instance: outputs at the instance's time."""
+    """A source, a `Slave` (protocol.py) like an FMU instance: outputs at the instance's time.
+    Its state is that time, which it saves and restores as an FMU its state."""
 
     def __init__(self, name: str, info: FmuInfo, signals: Signals, source: Source, outputs: list[Variable]) -> None:
         self.name, self.info = name, info
@@ -143,12 +145,17 @@ class SourceInstance:
         self.outputs = {t: make_buffers(t, [v for v in outputs if v.type == t]) for t in {v.type for v in outputs}}
         self.feedthrough = False
         self.failed_fatally = False
+        self.messages: list[tuple[int, str]] = []
+        self.can_get_state = self.can_handle_variable_step = True
         self._signals, self._source = signals, source
         self._time = 0.0
         self._linear = source.interpolation == "linear"
 
     def setup(self, start: float, stop: float) -> None:
         self._time = start
+
+    def enter_initialization(self) -> None:
+        pass
 
     def exit_initialization(self) -> None:
         pass
@@ -176,12 +183,21 @@ class SourceInstance:
         t0, t1 = times[after - 1], times[after]
         return samples[after - 1] + (samples[after] - samples[after - 1]) * (t - t0) / (t1 - t0)
 
-    def do_step(self, t: float, h: float) -> int:
+    def do_step(self, t: float, h: float) -> StepResult:
         self._time = t + h
-        return 0
+        return COMPLETE
 
     def last_successful_time(self) -> float | None:
         return None
+
+    def get_state(self) -> float:
+        return self._time
+
+    def set_state(self, saved: float) -> None:
+        self._time = saved
+
+    def free_state(self, saved: float) -> None:
+        pass
 
     def set_start(self, variable: Variable, value: Any) -> None:
         raise SimulationError(f"{self.name}: a source has no parameters or inputs to set", self.name)

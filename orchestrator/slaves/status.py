@@ -8,6 +8,7 @@ import re
 from ..errors import one_line
 
 STATUS = ("ok", "warning", "discard", "error", "fatal", "pending")
+OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(len(STATUS))  # fmi2Status, fmi3Status
 
 # pythonfmu reports an exception raised in a slave's method as this, then the exception's repr
 _PYTHONFMU_EXCEPTION = re.compile(r"Fatal py exception encountered: (?:\[\w+\] PyObject_CallMethod)?\s*(.*)", re.S)

@@ -32,6 +32,7 @@ from ..slaves.description import FmuInfo, Variable, read_fmu
 from ..slaves.fmi2 import Instance
 from ..slaves.archive import extract_fmu
 from ..slaves.isolation import IsolatedInstance
+from ..slaves.protocol import TERMINATE
 from ..results.tables import Table, describe, experiment_step, read_options, read_table
 
 EXCHANGES = ("consistent", "delayed")
@@ -137,6 +138,7 @@ def simulate(info: FmuInfo, inputs: Table | None, names: list[str], start: float
     stopped = None
     try:
         instance.setup(start, stop)
+        instance.enter_initialization()
         if columns:
             set_inputs(start)
         instance.exit_initialization()
@@ -148,7 +150,7 @@ def simulate(info: FmuInfo, inputs: Table | None, names: list[str], start: float
                 record(t)
             if k == steps:
                 break
-            if instance.do_step(t, step) == 2:
+            if instance.do_step(t, step) is TERMINATE:
                 last = instance.last_successful_time()
                 stopped = Stop(t if last is None else last, said[0] if said else "")
                 if last is not None and last > t + 1e-9 * max(1.0, abs(t)):

@@ -58,6 +58,7 @@ class Mission:
             for key, value in parameters.get(name, {}).items():
                 part.set_start(part.info.variables[key], value)
             part.setup(0.0, 100.0)
+            part.enter_initialization()
         self.exchange()
         for part in self.parts.values():
             part.exit_initialization()
@@ -189,6 +190,7 @@ from auv_cosim.orchestrator.slaves.fmi2 import Instance, extract_fmu, read_fmu
 info = read_fmu(Path(sys.argv[1]))
 plant = Instance("plant", info, extract_fmu(info.path), lambda *_: None, [], [])
 plant.setup(0.0, 100.0)
+plant.enter_initialization()
 plant.exit_initialization()
 fmu = plant.fmu
 fmu.setFMUstate(fmu.deSerializeFMUstate(Path(sys.argv[2]).read_bytes()))
@@ -205,6 +207,7 @@ def test_a_serialized_state_restores_in_another_process(built_fmus, tmp_path):
     for key, value in {**PARAMETERS["plant"], "n": 1200.0, "delta_r": 0.1}.items():
         plant.set_start(info.variables[key], value)
     plant.setup(0.0, 100.0)
+    plant.enter_initialization()
     plant.exit_initialization()
     fmu = plant.fmu
     for k in range(K1):

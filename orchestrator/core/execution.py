@@ -256,7 +256,9 @@ def _instantiate(system: System, say: Callable[[str], None], verbose: bool, isol
 
 def _exchanged_variables(system: System, name: str) -> tuple[list[Variable], list[Variable]]:
     inputs = [l.input for l in system.links if l.target == name]
-    inputs += [v for _, c, v, _, _ in system.events if c == name and v.causality == "input" and v not in inputs]
+    for _, c, v, _, _ in system.events:  # several events on one input share its one slot
+        if c == name and v.causality == "input" and v not in inputs:
+            inputs.append(v)
     outputs: list[Variable] = []
     wanted = [l.output for l in system.links if l.source == name]
     wanted += [v for c, v in system.logged if c == name and v.causality == "output"]

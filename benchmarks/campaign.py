@@ -36,7 +36,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from state import ROOT, replace_section  # noqa: E402  (benchmarks/state.py, beside this script)
 
-from auv_cosim.orchestrator.core.algorithm import Master  # noqa: E402
+from auv_cosim.orchestrator.core.execution import Execution  # noqa: E402
 from auv_cosim.orchestrator.campaign import Campaign, load_campaign, run_campaign  # noqa: E402
 from auv_cosim.orchestrator.campaign.case import CaseTask, run_case  # noqa: E402
 from auv_cosim.orchestrator.results.observers import CsvObserver  # noqa: E402
@@ -51,23 +51,23 @@ MATRIX = {"guidance.profile": "tuned"}  # the cases kept: the matrix the perform
 
 
 class ModelClock:
-    """CPU seconds of each run's initialization and stepping loop, by wrapping the master's calls."""
+    """CPU seconds of each run's initialization and stepping loop, by wrapping the execution's calls."""
 
     def __init__(self) -> None:
         self.model = 0.0
         self._loop_start: float | None = None
-        initialize, step, finish = Master.initialize, Master.step, CsvObserver.finish
+        initialize, step, finish = Execution.initialize, Execution.step, CsvObserver.finish
         clock = self
 
-        def timed_initialize(master: Master) -> None:
+        def timed_initialize(execution: Execution) -> None:
             start = time.process_time()
-            initialize(master)
+            initialize(execution)
             clock.model += time.process_time() - start
 
-        def first_step(master: Master, k: int) -> object:
+        def first_step(execution: Execution, k: int) -> object:
             clock._loop_start = time.process_time()
-            master.step = step.__get__(master)  # the later steps run unwrapped
-            return step(master, k)
+            execution.step = step.__get__(execution)  # the later steps run unwrapped
+            return step(execution, k)
 
         def timed_finish(observer: CsvObserver) -> None:  # the first call after the loop
             if clock._loop_start is not None:
@@ -75,7 +75,7 @@ class ModelClock:
                 clock._loop_start = None
             finish(observer)
 
-        Master.initialize, Master.step, CsvObserver.finish = timed_initialize, first_step, timed_finish
+        Execution.initialize, Execution.step, CsvObserver.finish = timed_initialize, first_step, timed_finish
 
 
 def matrix() -> Campaign:

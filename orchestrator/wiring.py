@@ -12,6 +12,7 @@ import re
 import reprlib
 import tomllib
 from dataclasses import dataclass, field, replace
+from enum import StrEnum
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -22,11 +23,52 @@ from .errors import WiringError, did_you_mean, missing_file, printable
 TOP_LEVEL = {"experiment", "components", "sources", "connections", "events", "output"}
 INTERPOLATIONS = ("linear", "hold")
 EXTRAPOLATIONS = ("hold", "error")
-ALGORITHMS = ("jacobi", "gauss-seidel")
-NAN_POLICIES = ("error", "warn", "ignore")
-EXCHANGES = ("consistent", "delayed")
-INITIALIZATIONS = ("exchange", "none")
-COUPLINGS = ("explicit", "iterative")
+
+
+class MasterAlgorithm(StrEnum):
+    """experiment.algorithm: how the slaves step (core/algorithm.py)."""
+
+    JACOBI = "jacobi"
+    GAUSS_SEIDEL = "gauss-seidel"
+
+
+class ExchangeKind(StrEnum):
+    """experiment.exchange: consistent values at a point, or each output read once after a step."""
+
+    CONSISTENT = "consistent"
+    DELAYED = "delayed"
+
+
+class Initialization(StrEnum):
+    """experiment.initialization: an exchange in initialization mode, or none."""
+
+    EXCHANGE = "exchange"
+    NONE = "none"
+
+
+class Coupling(StrEnum):
+    """experiment.coupling: explicit, or each step repeated from saved states until its inputs settle."""
+
+    EXPLICIT = "explicit"
+    ITERATIVE = "iterative"
+
+
+class NanPolicy(StrEnum):
+    """experiment.nan: what a NaN or Inf among the exchanged Real outputs does."""
+
+    ERROR = "error"
+    WARN = "warn"
+    IGNORE = "ignore"
+
+
+def _names(kind: type[StrEnum]) -> tuple[str, ...]:
+    return tuple(member.value for member in kind)
+
+
+ALGORITHMS, EXCHANGES, INITIALIZATIONS = _names(MasterAlgorithm), _names(ExchangeKind), _names(Initialization)
+COUPLINGS, NAN_POLICIES = _names(Coupling), _names(NanPolicy)
+_SETTINGS = {"algorithm": MasterAlgorithm, "exchange": ExchangeKind, "initialization": Initialization,
+             "coupling": Coupling, "nan": NanPolicy}
 STEP_TOLERANCE = 1e-9  # of a step: a remainder this small is rounding, not a shorter last step
 MAX_STEPS = 2**31 - 1  # communication steps in one experiment
 MAX_NESTING = 16  # levels of tables and lists in a wiring or campaign file
@@ -43,13 +85,13 @@ class Experiment:
     start: float = 0.0
     stop: float = 10.0
     step: float = 0.1
-    algorithm: str = "jacobi"
+    algorithm: MasterAlgorithm = MasterAlgorithm.JACOBI
     order: tuple[str, ...] = ()
     stop_when: str = ""
-    nan: str = "error"
+    nan: NanPolicy = NanPolicy.ERROR
     init_iterations: int = 20
-    exchange: str = "consistent"
-    initialization: str = "exchange"
+    exchange: ExchangeKind = ExchangeKind.CONSISTENT
+    initialization: Initialization = Initialization.EXCHANGE
     call_timeout: float | None = None  # s an isolated FMU's call may take (docs/reliability.md)
     real_time: float | None = None  # pace the run: simulated s per wall-clock s (orchestrator/core/realtime.py)
     fail_when: str = ""  # a Boolean output whose true value fails the run (e.g. a failed mission)
@@ -57,7 +99,12 @@ class Experiment:
     loop_tolerance: float = 1e-10
     loop_iterations: int = 100  # passes per communication point
     loop_relaxation: str | float = "aitken"  # or a constant factor in (0, 2)
-    coupling: str = "explicit"  # or "iterative": each step repeated with rollback until its inputs converge
+    coupling: Coupling = Coupling.EXPLICIT  # or iterative: each step repeated with rollback until its inputs converge
+
+    def __post_init__(self) -> None:
+        """The typed settings from their names, as a wiring or SSP file gives them (ValueError if none)."""
+        for name, kind in _SETTINGS.items():
+            object.__setattr__(self, name, kind(getattr(self, name)))
 
     @cached_property  # read at every step
     def steps(self) -> int:
@@ -416,11 +463,12 @@ def _experiment(r: TableReader, t: dict[str, Any]) -> Experiment:
     if e.call_timeout is not None and e.call_timeout <= 0:
         raise r.fail("experiment.call_timeout", f"must be > 0 s, got {e.call_timeout:g}", "leave it out for no limit")
     _check_times(r, e, "experiment")
-    if e.order and e.algorithm != "gauss-seidel":
+    if e.order and e.algorithm is not MasterAlgorithm.GAUSS_SEIDEL:
         raise r.fail("experiment.order", "an explicit order only applies to algorithm = \"gauss-seidel\"")
-    if e.exchange == "delayed" and e.algorithm != "jacobi":
+    if e.exchange is ExchangeKind.DELAYED and e.algorithm is not MasterAlgorithm.JACOBI:
         raise r.fail("experiment.exchange", "the delayed exchange only applies to algorithm = \"jacobi\"")
-    if e.coupling == "iterative" and (e.algorithm != "jacobi" or e.exchange != "consistent"):
+    if e.coupling is Coupling.ITERATIVE and (e.algorithm is not MasterAlgorithm.JACOBI
+                                             or e.exchange is not ExchangeKind.CONSISTENT):
         raise r.fail("experiment.coupling", "iterative coupling applies to algorithm = \"jacobi\" with the "
                      "consistent exchange")
     return e

@@ -1,8 +1,18 @@
-"""One run of a system: setup -> initialize -> step, with observers and events.
+"""One run of a system: an `Execution` with a fixed life cycle, setup -> initialize -> step -> finish.
 
-Whatever happens (an FMU failing, NaN, Ctrl-C), the observers finish and the
-instances are freed (or given back to the run's pool, orchestrator/core/pool.py), so
-the CSV holds every completed communication point.
+* setup: instantiate every slave, set the start values of each phase the
+  FMI state machines allow (slaves/protocol.py, `start_phase`), fmi2SetupExperiment
+  and fmi2EnterInitializationMode;
+* initialize: the events due at the start, the algorithm's initial exchange,
+  fmi2ExitInitializationMode, the first row;
+* step: the algorithm's step, the events due, then the point's observers;
+* finish: the recorders finish and the slaves are freed (or given back to the
+  run's pool, orchestrator/core/pool.py), whatever happened, so the CSV holds
+  every completed communication point.
+
+What is checked or done at each communication point is an observer
+(point.py): the stop and fail conditions, the NaN check and real-time pacing;
+the recorders (the CSV, the progress bar) get the logged row.
 """
 
 from __future__ import annotations
@@ -17,24 +27,26 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
-from .algorithm import Master
 from . import stopping as stop_signals
-from ..errors import SimulationError
-from ..slaves.fmi3 import Instance3
-from ..slaves.fmi2 import Instance
-from ..slaves.description import Variable
-from ..slaves.archive import extract_fmu
-from ..slaves.buffers import fast_view
-from ..slaves.isolation import IsolatedInstance
+from .algorithm import Algorithm, choose
+from .exchange import Exchange
 from .loops import LoopStatistics
 from .manipulators import ScheduledEvents
+from .point import FailCondition, NanCheck, Pacing, PointObserver, StopCondition
+from .pool import InstancePool
+from .realtime import Lateness
+from .system import System, load_infos, parse_value, resolve
+from ..errors import SimulationError
 from ..results.metadata import write_metadata
 from ..results.observers import CsvObserver, Observer, ProgressObserver, WriteError, output_folder
-from .pool import InstancePool
-from .realtime import Lateness, Pacer
+from ..slaves.archive import extract_fmu
+from ..slaves.buffers import fast_view
+from ..slaves.fmi2 import Instance
+from ..slaves.fmi3 import Instance3
+from ..slaves.isolation import IsolatedInstance
+from ..slaves.protocol import Slave
 from ..slaves.python_component import PythonInstance, load_class
 from ..slaves.sources import SourceInstance, read_source
-from .system import System, load_infos, parse_value, resolve
 from ..wiring import Wiring
 
 
@@ -85,220 +97,235 @@ def run(wiring: Wiring, out_dir: Path, progress: bool = False, say: Callable[[st
     if progress:
         recorders.append(ProgressObserver(e.start, e.stop, e.steps + 1))
     wall = time.perf_counter()
-    steps, t_end, status, message, step_time, signum = 0, e.start, "failed", "", 0.0, 0
-    pacer = Pacer(e.start, e.real_time) if e.real_time is not None else None
-    nan_reported: set[str] = set()
-    instances: dict[str, Instance] = {}
-    reusable: set[str] = set()  # components whose instances may serve the pool's next run
-    started: list[Observer] = []
-    master: Master | None = None
+    execution = Execution(system, recorders, csv, say, pool)
+    with stop_signals.StopSignals(execution.end_stuck_run) as interrupted:
+        execution.run(partial(instantiate, system, say, verbose, isolate, pool=pool), interrupted)
+    return execution.result(out_dir, time.perf_counter() - wall)
 
-    def check_finite(t: float) -> None:
-        bad = master.first_non_finite()
-        if bad is None or bad in nan_reported:
-            return
-        if e.nan == "error":
-            raise SimulationError(f"{bad} is not finite at t={t:g} s (set experiment.nan = \"warn\" to go on)",
-                                  bad.split(".")[0], t)
-        nan_reported.add(bad)
-        say(f"warning: {bad} is not finite at t={t:g} s")
 
-    def end_stuck_run(signum: int) -> None:
+class Execution:
+    """One run's life cycle over a resolved system."""
+
+    def __init__(self, system: System, recorders: list[Observer], csv: Path, say: Callable[[str], None],
+                 pool: InstancePool | None = None) -> None:
+        self.system, self.recorders, self.csv, self.say, self.pool = system, recorders, csv, say, pool
+        self.experiment = system.wiring.experiment
+        self.slaves: dict[str, Slave] = {}
+        self.started: list[Observer] = []  # the recorders to finish
+        self.reusable: set[str] = set()  # slaves that may serve the pool's next run
+        self.algorithm: Algorithm | None = None
+        self.pacing: Pacing | None = None
+        self.steps, self.t_end, self.step_time, self.signal = 0, self.experiment.start, 0.0, 0
+        self.status, self.message = "failed", ""
+
+    # -- the life cycle ---------------------------------------------------------------
+
+    def run(self, make: Callable[[dict[str, Slave]], None], interrupted: Any) -> None:
+        """setup -> initialize -> step ... -> finish; every outcome becomes the status and message."""
+        try:
+            self.setup(make)
+            self.initialize()
+            self.status = "completed"
+            self.step_all(interrupted)
+            self.reusable = set(self.slaves)
+        except WriteError as exc:  # the results file ends before the run did
+            self.status, self.message = "failed", str(exc)
+            self.t_end = exc.time if exc.time is not None else self.experiment.start
+            self.reusable = set(self.slaves)
+        except SimulationError as exc:
+            self.status, self.message = "failed", str(exc)
+            self.reusable = set(self.slaves) - {exc.component}
+        except KeyboardInterrupt as exc:
+            self.signal = getattr(exc, "signum", interrupted.signum or signal.SIGINT)
+            self.status, self.message = "interrupted", f"{stop_signals.describe(self.signal)} after t={self.t_end:g} s"
+        finally:
+            self.finish()
+
+    def setup(self, make: Callable[[dict[str, Slave]], None]) -> None:
+        """Instantiate the slaves (into self.slaves, to be freed whatever happens), then take them
+        through the FMI states to initialization mode, each start value set where its phase allows."""
+        make(self.slaves)
+        system, e = self.system, self.experiment
+        for slave in self.slaves.values():
+            for variable, value in system.starts.get(slave.name, []):
+                slave.set_start(variable, value)
+            _start_buffers(system, slave)
+        self.algorithm = choose(system, Exchange(system, self.slaves))
+        self.events = ScheduledEvents(system.events, self.slaves, 1e-6 * e.step)
+        for name, slave in self.slaves.items():
+            slave.setup(e.start, e.stop_time(system.wiring.step_multiple(name)))
+            slave.enter_initialization()
+
+    def initialize(self) -> None:
+        """The events at the start, the initial exchange, fmi2ExitInitializationMode, the first row."""
+        system, e, algorithm = self.system, self.experiment, self.algorithm
+        self.events.apply_due(e.start)
+        algorithm.initialize()
+        for slave in self.slaves.values():
+            slave.exit_initialization()
+        algorithm.after_initialization()
+        self.sample = _sampler(system, self.slaves)
+        self.stop = StopCondition.of(system, self.slaves)
+        self.fail = FailCondition.of(system, self.slaves)
+        self.nan = NanCheck.of(system, self.slaves, self.say)
+        self.pacing = Pacing.of(e)
+        self.checks: list[PointObserver] = [c for c in (self.nan, self.fail, self.pacing, self.stop) if c is not None]
+        self.conditions = [c for c in (self.stop, self.fail) if c is not None]
+        for recorder in self.recorders:
+            recorder.start([f"{c}.{v.name}" for c, v in system.logged])
+            self.started.append(recorder)
+        write_metadata(self.csv, system)
+        self.record(e.start)
+        for check in (self.nan, self.fail):
+            if check is not None:
+                check.at(e.start)
+
+    def step_all(self, interrupted: Any) -> None:
+        loop_start = time.perf_counter()
+        if self.pacing is not None:
+            self.pacing.start()
+        for k in range(self.experiment.steps):
+            if interrupted.is_set():
+                raise KeyboardInterrupt
+            if not self.step(k):
+                break
+        self.step_time = time.perf_counter() - loop_start
+
+    def step(self, k: int) -> bool:
+        """One communication step from t_k; whether the run goes on."""
+        terminated = self.algorithm.step(k)
+        if terminated:
+            self._terminated(terminated, k)
+            return False
+        t = self.experiment.time(k + 1)
+        touched = self.events.apply_due(t)
+        if touched:
+            self.algorithm.after_events(touched, t)
+        self.steps, self.t_end = k + 1, t
+        ending = any(condition.triggered() for condition in self.conditions)
+        if not (k + 1) % self.system.log_every or ending or k + 1 == self.experiment.steps:
+            self.record(t)
+        for check in self.checks:
+            stop = check.at(t)
+            if stop:
+                self.status, self.message = "stopped", stop
+                return False
+        return True
+
+    def _terminated(self, terminated: list[Slave], k: int) -> None:
+        """Slaves asked to terminate in the step from t_k: the last row at the time they reached."""
+        last = self.algorithm.final_point(terminated, k)
+        if last is not None:  # the final valid point, at the time the FMU reached
+            self.steps, self.t_end = k + 1, last
+        if last is not None or k % self.system.log_every:  # else t_end's row is logged already
+            self.record(self.t_end)
+        names = ", ".join(inst.name for inst in terminated)
+        when = f"at t={last:g} s" if last is not None else f"in the step from t={self.t_end:g} s"
+        self.status, self.message = "stopped", f"{names} requested termination {when}"
+
+    def record(self, t: float) -> None:
+        row = self.sample()
+        for recorder in self.recorders:
+            recorder.observe(t, row)
+
+    def finish(self) -> None:
+        for recorder in self.started:
+            try:
+                recorder.finish()
+            except WriteError as exc:  # the last rows did not fit on the disk
+                self.status, self.message = "failed", str(exc)
+                self.t_end = exc.time if exc.time is not None else self.experiment.start
+        for name, slave in self.slaves.items():
+            if self.pool is not None and name in self.reusable:
+                self.pool.give(slave)
+            else:
+                slave.close()
+
+    def end_stuck_run(self, signum: int) -> None:
         """A stop signal the run could not act on (an FMU call that does not return): save the
         CSV, say so in one line and leave the process now (orchestrator/core/stopping.py)."""
-        for observer in started:
-            observer.finish()
+        for recorder in self.started:
+            recorder.finish()
         stop_signals.remove_marked_folders()
-        print(f"auv-cosim: {stop_signals.describe(signum)} after t={t_end:g} s while an FMU call did not return; "
-              f"results up to t={t_end:g} s in {csv}", file=sys.stderr, flush=True)
+        print(f"auv-cosim: {stop_signals.describe(signum)} after t={self.t_end:g} s while an FMU call did not "
+              f"return; results up to t={self.t_end:g} s in {self.csv}", file=sys.stderr, flush=True)
         os._exit(128 + signum)
 
-    with stop_signals.StopSignals(end_stuck_run) as interrupted:
-        try:
-            _instantiate(system, say, verbose, isolate, instances, pool)
-            master = Master(system, instances)
-            events = ScheduledEvents(system.events, instances, 1e-6 * e.step)
-            for name, inst in instances.items():
-                inst.setup(e.start, master.stop_time(inst))
-                inst.enter_initialization()
-            events.apply_due(e.start)
-            master.initialize()
-            for inst in instances.values():
-                inst.exit_initialization()
-            master.after_initialization()
-            sample = _sampler(system, instances)
-            stop_flag = _flag(system.stop_when, instances)
-            fail_flag = _flag(system.fail_when, instances)
-            for observer in recorders:
-                observer.start([f"{c}.{v.name}" for c, v in system.logged])
-                started.append(observer)
-            write_metadata(csv, system)
-            row = sample()
-            for observer in recorders:
-                observer.observe(e.start, row)
-            if e.nan != "ignore":
-                check_finite(e.start)
-            if fail_flag is not None and fail_flag():
-                raise _failure(system, instances, e.start)
-            status = "completed"
-            loop_start = time.perf_counter()
-            if pacer is not None:
-                pacer.start()
-            for k in range(e.steps):
-                if interrupted.is_set():
-                    raise KeyboardInterrupt
-                terminated = master.step(k)
-                t = e.time(k + 1)
-                if terminated:
-                    last = master.final_point(terminated, k)
-                    if last is not None:  # the final valid point, at the time the FMU reached
-                        steps, t_end = k + 1, last
-                    if last is not None or k % system.log_every:  # else t_end's row is logged already
-                        row = sample()
-                        for observer in recorders:
-                            observer.observe(t_end, row)
-                    names = ", ".join(inst.name for inst in terminated)
-                    when = f"at t={last:g} s" if last is not None else f"in the step from t={t_end:g} s"
-                    status, message = "stopped", f"{names} requested termination {when}"
-                    break
-                touched = events.apply_due(t)
-                if touched:
-                    master.after_events(touched, t)
-                steps, t_end = k + 1, t
-                failing = fail_flag is not None and fail_flag()
-                stopping = stop_flag is not None and stop_flag()
-                if not (k + 1) % system.log_every or stopping or failing or k + 1 == e.steps:
-                    row = sample()
-                    for observer in recorders:
-                        observer.observe(t, row)
-                if e.nan != "ignore":
-                    check_finite(t)
-                if failing:
-                    raise _failure(system, instances, t)
-                if pacer is not None:
-                    pacer.wait(t)
-                if stopping:
-                    status, message = "stopped", f"{wiring.experiment.stop_when} became true at t={t:g} s"
-                    break
-            step_time = time.perf_counter() - loop_start
-            reusable = set(instances)
-        except WriteError as exc:  # the results file ends before the run did
-            status, message, t_end = "failed", str(exc), exc.time if exc.time is not None else e.start
-            reusable = set(instances)
-        except SimulationError as exc:
-            status, message = "failed", str(exc)
-            reusable = set(instances) - {exc.component}
-        except KeyboardInterrupt as exc:
-            signum = getattr(exc, "signum", interrupted.signum or signal.SIGINT)
-            status, message = "interrupted", f"{stop_signals.describe(signum)} after t={t_end:g} s"
-        finally:
-            for observer in started:
-                try:
-                    observer.finish()
-                except WriteError as exc:  # the last rows did not fit on the disk
-                    status, message, t_end = "failed", str(exc), exc.time if exc.time is not None else e.start
-            for name, inst in instances.items():
-                if pool is not None and name in reusable:
-                    pool.give(inst)
-                else:
-                    inst.close()
-    return RunResult(status, message, out_dir, csv, steps, t_end, time.perf_counter() - wall, system, step_time,
-                     system.warnings, signum, pacer.lateness() if pacer is not None else None,
-                     master.loop_statistics if master is not None else None,
-                     master.coupling_statistics if master is not None else None)
+    def result(self, out_dir: Path, wall_time: float) -> RunResult:
+        algorithm = self.algorithm
+        return RunResult(self.status, self.message, out_dir, self.csv, self.steps, self.t_end, wall_time,
+                         self.system, self.step_time, self.system.warnings, self.signal,
+                         self.pacing.lateness() if self.pacing is not None else None,
+                         algorithm.exchange.loop_statistics if algorithm is not None else None,
+                         algorithm.coupling_statistics if algorithm is not None else None)
 
 
-def _instantiate(system: System, say: Callable[[str], None], verbose: bool, isolate_all: bool,
-                 instances: dict[str, Instance], pool: InstancePool | None) -> None:
-    """Every instance (into `instances`, to be closed whatever happens), then their start
-    values: isolated workers start up in parallel; in-process instances come from the pool if any."""
+# -- set-up -------------------------------------------------------------------------
+
+
+def instantiate(system: System, say: Callable[[str], None], verbose: bool, isolate_all: bool,
+                slaves: dict[str, Slave], pool: InstancePool | None = None) -> None:
+    """Every slave, into `slaves` as soon as it exists (to be closed whatever happens): isolated
+    workers start up in parallel; in-process FMU instances come from the pool if any."""
     unzipped: dict[Path, Path] = {}
-    timeout = system.wiring.experiment.call_timeout
+    on_log = _logger(say, verbose)
     for name, component in system.wiring.components.items():
+        ports = system.ports[name]
         if component.python_class:  # in process, whatever the isolation (python_component.py)
             cls = load_class(component.fmu, component.python_class)
-            instances[name] = PythonInstance(name, system.infos[name], cls, _logger(say, verbose),
-                                             *_exchanged_variables(system, name))
+            slaves[name] = PythonInstance(name, system.infos[name], cls, on_log, ports.inputs, ports.outputs)
             continue
-        inputs, outputs = _exchanged_variables(system, name)
-        isolated = isolate_all or (component.isolate if component.isolate is not None else timeout is not None)
-        fmi3 = system.infos[name].fmi_version == "3.0"
-        if fmi3 and isolated:
-            raise SimulationError(f"{name}: FMI 3.0 FMUs run in the master's process only; leave out --isolate "
-                                  f"and components.{name}.isolate", name)
-        kind = Instance3 if fmi3 else partial(IsolatedInstance, call_timeout=timeout) if isolated else Instance
-        on_log = _logger(say, verbose)
+        kind, pooled = _fmu_kind(system, name, isolate_all)
 
-        def make() -> Instance:  # called at once, in this iteration
-            if component.fmu not in unzipped:
-                unzipped[component.fmu] = extract_fmu(component.fmu)
-            return kind(name, system.infos[name], unzipped[component.fmu], on_log, inputs, outputs)
+        def make(kind: Callable[..., Slave] = kind, name: str = name, fmu: Path = component.fmu) -> Slave:
+            if fmu not in unzipped:  # only if made: a pooled instance needs no extraction
+                unzipped[fmu] = extract_fmu(fmu)
+            return kind(name, system.infos[name], unzipped[fmu], on_log, system.ports[name].inputs,
+                        system.ports[name].outputs)
 
-        if pool is None or isolated or fmi3:
-            instances[name] = make()
+        if pool is None or not pooled:
+            slaves[name] = make()
         else:
-            instances[name] = pool.instance(pool.key(name, component.fmu, inputs, outputs), on_log, make)
+            slaves[name] = pool.instance(pool.key(name, component.fmu, ports.inputs, ports.outputs), on_log, make)
     for name, source in system.wiring.sources.items():
         info, signals = read_source(source, system.wiring.source)
-        instances[name] = SourceInstance(name, info, signals, source, _exchanged_variables(system, name)[1])
-    for name, inst in instances.items():
-        info = system.infos[name]
-        starts = dict((v.name, value) for v, value in system.starts.get(name, []))
-        for variable, value in system.starts.get(name, []):
-            inst.set_start(variable, value)
-        for kind, buf in inst.inputs.items():  # buffers start where the FMU's inputs start
-            for i, input_name in enumerate(buf.names):
-                variable = info.variables[input_name]
-                start = starts.get(input_name, variable.start)
-                if start is not None:
-                    buf.values[i] = parse_value(variable, start, f"{name}.{input_name} start", str(info.path))
+        slaves[name] = SourceInstance(name, info, signals, source, system.ports[name].outputs)
 
 
-def _exchanged_variables(system: System, name: str) -> tuple[list[Variable], list[Variable]]:
-    inputs = [l.input for l in system.links if l.target == name]
-    for _, c, v, _, _ in system.events:  # several events on one input share its one slot
-        if c == name and v.causality == "input" and v not in inputs:
-            inputs.append(v)
-    outputs: list[Variable] = []
-    wanted = [l.output for l in system.links if l.source == name]
-    wanted += [v for c, v in system.logged if c == name and v.causality == "output"]
-    wanted += [flag[1] for flag in (system.stop_when, system.fail_when) if flag is not None and flag[0] == name]
-    for v in wanted:
-        if v not in outputs:
-            outputs.append(v)
-    for v in (v for c, v in system.logged if c == name and v.causality == "input"):
-        if v not in inputs:
-            inputs.append(v)
-    return inputs, outputs
+def _fmu_kind(system: System, name: str, isolate_all: bool) -> tuple[Callable[..., Slave], bool]:
+    """The slave class of an FMU component, and whether a pool may lend it (FMI 2.0, in process)."""
+    component, timeout = system.wiring.components[name], system.wiring.experiment.call_timeout
+    isolated = isolate_all or (component.isolate if component.isolate is not None else timeout is not None)
+    if system.infos[name].fmi_version == "3.0":
+        if isolated:
+            raise SimulationError(f"{name}: FMI 3.0 FMUs run in the master's process only; leave out --isolate "
+                                  f"and components.{name}.isolate", name)
+        return Instance3, False
+    if isolated:
+        return partial(IsolatedInstance, call_timeout=timeout), False
+    return Instance, True
 
 
-def _sampler(system: System, instances: dict[str, Instance]) -> Callable[[], list[Any]]:
+def _start_buffers(system: System, slave: Slave) -> None:
+    """Input buffers start where the FMU's inputs start: the wiring's start value, else the FMU's."""
+    info = system.infos[slave.name]
+    starts = {v.name: value for v, value in system.starts.get(slave.name, [])}
+    for buf in slave.inputs.values():
+        for i, input_name in enumerate(buf.names):
+            variable = info.variables[input_name]
+            start = starts.get(input_name, variable.start)
+            if start is not None:
+                buf.values[i] = parse_value(variable, start, f"{slave.name}.{input_name} start", str(info.path))
+
+
+def _sampler(system: System, slaves: dict[str, Slave]) -> Callable[[], list[Any]]:
+    """The logged row: each logged variable's value in the buffer the FMU exchanges it through."""
     sources = []
     for component, variable in system.logged:
-        inst = instances[component]
-        buffers = inst.outputs if variable.causality == "output" else inst.inputs
-        buf = buffers[variable.type]
-        sources.append((fast_view(buf.values), buf.names.index(variable.name)))
+        slave = slaves[component]
+        buf = (slave.outputs if variable.causality == "output" else slave.inputs)[variable.type]
+        sources.append((fast_view(buf.values), buf.slots[variable.name]))
     return lambda: [values[i] for values, i in sources]
-
-
-def _flag(output: tuple[str, Variable] | None, instances: dict[str, Instance]) -> Callable[[], bool] | None:
-    """Reads a Boolean output (experiment.stop_when, .fail_when) from the exchanged values."""
-    if output is None:
-        return None
-    component, variable = output
-    buf = instances[component].outputs["Boolean"]
-    values, i = buf.values, buf.names.index(variable.name)
-    return lambda: bool(values[i])
-
-
-def _failure(system: System, instances: dict[str, Instance], t: float) -> SimulationError:
-    """experiment.fail_when became true: the error names it and quotes the component's last warning
-    or error, which says why (e.g. the guidance's reason for having no path)."""
-    component, _ = system.fail_when
-    said = [text for status, text in instances[component].messages if status >= 1]
-    why = f" -- {component} says: {' '.join(said[-1].split())}" if said else ""
-    return SimulationError(f"{system.wiring.experiment.fail_when} became true at t={t:g} s{why}", component, t)
 
 
 def _logger(say: Callable[[str], None], verbose: bool) -> Callable[[str, str, int, str], None]:

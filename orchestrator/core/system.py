@@ -19,7 +19,7 @@ from ..errors import UserError, WiringError, did_you_mean, with_article
 from ..slaves.python_component import describe
 from ..slaves.sources import read_source
 from ..slaves.description import FmuInfo, Variable, check_binary, read_fmu
-from ..wiring import FMI_INTEGER, Value, Wiring, shown
+from ..wiring import FMI_INTEGER, Coupling, ExchangeKind, MasterAlgorithm, Value, Wiring, shown
 
 
 @dataclass(frozen=True)
@@ -33,13 +33,33 @@ class Link:
     key: str = ""
 
 
+@dataclass(frozen=True)
+class ScheduledEvent:
+    """One assignment of an [[events]] table: at `time`, component.variable = value."""
+
+    time: float
+    component: str
+    variable: Variable
+    value: Any  # of the variable's type (parse_value)
+    key: str  # where it was written, e.g. events[0].set.c.psi_d
+
+
+@dataclass
+class Ports:
+    """What the master exchanges with one component, each variable once, in buffer order."""
+
+    inputs: list[Variable]  # set in the instance: connected, set by events, logged
+    outputs: list[Variable]  # read from it: connected, logged, the stop and fail flags
+    events: list[ScheduledEvent]  # in time order, the wiring's order at one time
+
+
 @dataclass
 class System:
     wiring: Wiring
     infos: dict[str, FmuInfo]
     links: list[Link]
     starts: dict[str, list[tuple[Variable, Any]]]  # component -> start values to set
-    events: list[tuple[float, str, Variable, Any, str]]  # time, component, variable, value, key
+    events: list[ScheduledEvent]  # in time order, the wiring's order at one time
     logged: list[tuple[str, Variable]]
     stop_when: tuple[str, Variable] | None
     order: list[str]  # stepping order (Gauss-Seidel); declaration order for Jacobi
@@ -49,6 +69,7 @@ class System:
     log_every: int = 1  # a row every n-th communication point (output.interval)
     fail_when: tuple[str, Variable] | None = None
     loops: list[str] = field(default_factory=list)  # algebraic loops the consistent exchange solves
+    ports: dict[str, Ports] = field(default_factory=dict)  # component -> what it exchanges
 
 
 def load_infos(wiring: Wiring) -> dict[str, FmuInfo]:
@@ -95,8 +116,39 @@ def resolve(wiring: Wiring, infos: dict[str, FmuInfo]) -> System:
         log_every = wiring.output.every(wiring.experiment.step)
     except ValueError as exc:
         raise WiringError(str(wiring.source), "output.interval", str(exc), "log every n-th step: n times the step")
-    return System(wiring, infos, links, starts, events, logged, stop_when, order, exchange_order,
-                  feedthrough, warnings, log_every, fail_when, loops)
+    system = System(wiring, infos, links, starts, events, logged, stop_when, order, exchange_order,
+                    feedthrough, warnings, log_every, fail_when, loops)
+    system.ports = _ports(system)
+    return system
+
+
+def _ports(system: System) -> dict[str, Ports]:
+    """Each component's exchanged variables, each once (in linear time: by name), in a fixed order:
+    inputs connected, set by events, logged; outputs connected, logged, stop and fail flags. An
+    input that several events set, or that is logged too, is one buffer slot, so the FMU gets every
+    value set there and the CSV logs what the FMU got."""
+    inputs: dict[str, dict[str, Variable]] = {name: {} for name in system.infos}
+    outputs: dict[str, dict[str, Variable]] = {name: {} for name in system.infos}
+    events: dict[str, list[ScheduledEvent]] = {name: [] for name in system.infos}
+    for l in system.links:
+        inputs[l.target].setdefault(l.input.name, l.input)
+    for event in system.events:
+        events[event.component].append(event)
+        if event.variable.causality == "input":
+            inputs[event.component].setdefault(event.variable.name, event.variable)
+    for l in system.links:
+        outputs[l.source].setdefault(l.output.name, l.output)
+    for component, v in system.logged:
+        if v.causality == "output":
+            outputs[component].setdefault(v.name, v)
+    for flag in (system.stop_when, system.fail_when):
+        if flag is not None:
+            outputs[flag[0]].setdefault(flag[1].name, flag[1])
+    for component, v in system.logged:
+        if v.causality == "input":
+            inputs[component].setdefault(v.name, v)
+    return {name: Ports(list(inputs[name].values()), list(outputs[name].values()), events[name])
+            for name in system.infos}
 
 
 def parse_value(variable: Variable, value: Value, where: str, source: str) -> Any:
@@ -277,7 +329,7 @@ class _Checker:
                 starts.setdefault(name, []).append((variable, parse_value(variable, value, key, source)))
         return starts
 
-    def events(self, connected: set[tuple[str, str]]) -> list[tuple[float, str, Variable, Any, str]]:
+    def events(self, connected: set[tuple[str, str]]) -> list[ScheduledEvent]:
         events = []
         for event in self.wiring.events:
             for ref, value in event.assignments.items():
@@ -289,7 +341,8 @@ class _Checker:
                 if (component, variable.name) in connected:
                     raise self.fail(key, f"{ref} is connected, so the connection would overwrite it",
                                     "events set unconnected inputs")
-                events.append((event.time, component, variable, parse_value(variable, value, key, self.source), key))
+                events.append(ScheduledEvent(event.time, component, variable,
+                                             parse_value(variable, value, key, self.source), key))
         return events
 
     def boolean_output(self, key: str) -> tuple[str, Variable] | None:
@@ -305,7 +358,7 @@ class _Checker:
 
     def logged(self) -> list[tuple[str, Variable]]:
         patterns = self.wiring.output.log or tuple(f"{c}.*" for c in self.infos)
-        logged: list[tuple[str, Variable]] = []
+        logged: dict[tuple[str, str], tuple[str, Variable]] = {}  # by component and name, in order
         for i, pattern in enumerate(patterns):
             key = f"output.log[{i}]"
             component, dot, name = pattern.partition(".")
@@ -325,8 +378,9 @@ class _Checker:
             if not matched:
                 names = [v.name for c in comps for v in self.infos[c].variables.values()]
                 raise self.fail(key, f"{pattern!r} matches no input or output", did_you_mean(name, names))
-            logged += [m for m in matched if m not in logged]
-        return logged
+            for comp, v in matched:
+                logged.setdefault((comp, v.name), (comp, v))
+        return list(logged.values())
 
     def algebraic_loops(self, links: list[Link]) -> list[str]:
         """The cycles through connections and declared direct feedthrough, which the consistent
@@ -343,7 +397,7 @@ class _Checker:
         cycle = _find_cycle(_graph(edge for edge in edges if edge[2]))
         if cycle:
             loop = "algebraic loop: " + " -> ".join(cycle)
-            if e.exchange != "delayed":
+            if e.exchange is not ExchangeKind.DELAYED:
                 return [" -> ".join(cycle)]
             self.warnings.append(f"{loop}; the delayed exchange runs it, reading each output once per step")
             return []
@@ -355,8 +409,8 @@ class _Checker:
         loop = (f"loop through outputs without declared dependencies: {' -> '.join(cycle)} "
                 f"({', '.join(silent)} declare no ModelStructure dependencies, so each output is assumed "
                 "to depend on every input)")
-        if e.exchange == "delayed" or e.algorithm == "gauss-seidel":
-            how = "the delayed exchange" if e.exchange == "delayed" else "Gauss-Seidel"
+        if e.exchange is ExchangeKind.DELAYED or e.algorithm is MasterAlgorithm.GAUSS_SEIDEL:
+            how = "the delayed exchange" if e.exchange is ExchangeKind.DELAYED else "Gauss-Seidel"
             self.warnings.append(f"{loop}; {how} runs it, reading each output once per step")
             return []
         raise self.fail("connections", loop, 'the consistent exchange cannot order it; run it with '
@@ -364,7 +418,7 @@ class _Checker:
 
     def iterative_coupling(self) -> None:
         """Iterative coupling restores every FMU's state before it repeats a step (FMI 2.0, 2.1.8)."""
-        if self.wiring.experiment.coupling != "iterative":
+        if self.wiring.experiment.coupling is not Coupling.ITERATIVE:
             return
         for name, component in self.wiring.components.items():  # signal sources hold no state but the time
             info, md = self.infos[name], self.infos[name].model_description

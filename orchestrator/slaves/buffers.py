@@ -25,6 +25,7 @@ class _Buffers:
     def __init__(self, ctype: Any, variables: list[Variable]) -> None:
         n = len(variables)
         self.names = [v.name for v in variables]
+        self.slots = {name: i for i, name in enumerate(self.names)}  # name -> index, for set-up in linear time
         self.size = n
         self.refs = (ctypes.c_uint * n)(*[v.value_reference for v in variables])
         self.values: Any = (ctype * n)()

@@ -78,6 +78,7 @@ class _Shared:
 
     def __init__(self, names: list[str], ctype: Any, block: mmap.mmap, offset: int | None, values: Any) -> None:
         self.names, self.size = names, len(names)
+        self.slots = {name: i for i, name in enumerate(names)}
         self.values = (ctype * self.size)() if offset is not None else values
         self.shared = None if offset is None else (ctype * self.size).from_buffer(block, offset)
         self.nbytes = ctypes.sizeof(self.values) if offset is not None else 0

@@ -56,6 +56,7 @@ class Buffers(Protocol):
     """The values one instance exchanges of one kind, in place (buffers.py)."""
 
     names: list[str]
+    slots: dict[str, int]  # name -> index in names and values
     size: int
     values: Any
 

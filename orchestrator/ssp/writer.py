@@ -242,7 +242,7 @@ def _settings(system: System) -> etree._Element:
         if component.step_multiple != 1:
             etree.SubElement(settings, f"{{{AUV}}}StepMultiple", component=component.name,
                              value=str(component.step_multiple))
-    typed = {key: (variable, value) for _, _, variable, value, key in system.events}
+    typed = {event.key: (event.variable, event.value) for event in system.events}
     for event in wiring.events:
         element = etree.SubElement(settings, f"{{{AUV}}}Event", time=xml_double(event.time))
         for ref in event.assignments:

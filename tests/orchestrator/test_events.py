@@ -6,7 +6,7 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from auv_cosim.orchestrator import load_wiring, run
+from auv_cosim.orchestrator import load_wiring, prepare, run
 from tests.support import build_c_types, write_wiring
 
 
@@ -54,6 +54,24 @@ def test_every_event_on_one_input_reaches_the_fmu_at_its_time(types_fmu, tmp_pat
     assert data["c.r_out"].tolist() == [0.0, 0.0, 3.0, 3.0, -2.0, -2.0, -2.0]
     assert data["c.i_out"].tolist() == [1, 1, 4, 4, 8, 8, 8]
     assert data["c.s_out"].tolist() == [">", ">", ">a", ">a", ">b", ">b", ">b"]
+
+
+def test_an_input_set_by_several_events_is_one_exchanged_variable(types_fmu, tmp_path):
+    path = write_wiring(tmp_path / "w.toml", f"""
+        [experiment]
+        stop = 0.6
+        step = 0.1
+        [components.c]
+        fmu = "{types_fmu}"
+        {EVENTS}
+        [output]
+        log = ["c.r_in", "c.r_out"]
+        """)
+    system = prepare(load_wiring(path))
+    assert [v.name for v in system.ports["c"].inputs] == ["r_in", "i_in", "s_in"]
+    assert [(e.time, e.variable.name, e.value) for e in system.ports["c"].events] == [
+        (0.2, "r_in", 1.5), (0.2, "i_in", 3), (0.2, "s_in", "a"), (0.4, "r_in", 5.0), (0.4, "i_in", 7),
+        (0.4, "s_in", "b"), (0.4, "r_in", -1.0)]
 
 
 def test_two_heading_commands_reach_the_controller(built_fmus, tmp_path):

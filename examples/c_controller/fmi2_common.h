@@ -2,7 +2,8 @@
  * life-cycle calls they need no work for, and every function they do not support (fmi2Error).
  * Include after fmi2Functions.h, once per FMU. An FMU that implements the Integer, Boolean and
  * String accessors and the status queries itself defines OWN_DISCRETE_AND_STATUS first; one that keeps the
- * experiment's times defines OWN_SETUP_EXPERIMENT first. */
+ * experiment's times defines OWN_SETUP_EXPERIMENT first; one with work to do on entering initialization
+ * mode defines OWN_ENTER_INITIALIZATION first. */
 #ifndef AUVCOSIM_FMI2_COMMON_H
 #define AUVCOSIM_FMI2_COMMON_H
 
@@ -17,7 +18,9 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDef, fmi2Real tol
     (void)c; (void)tolDef; (void)tol; (void)start; (void)stopDef; (void)stop; return fmi2OK;
 }
 #endif
+#ifndef OWN_ENTER_INITIALIZATION
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return fmi2OK; }
+#endif
 fmi2Status fmi2Terminate(fmi2Component c) { (void)c; return fmi2OK; }
 
 #define UNSUPPORTED(...) { return fmi2Error; }

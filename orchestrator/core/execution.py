@@ -1,8 +1,10 @@
 """One run of a system: an `Execution` with a fixed life cycle, setup -> initialize -> step -> finish.
 
-* setup: instantiate every slave, set the start values of each phase the
-  FMI state machines allow (slaves/protocol.py, `start_phase`), fmi2SetupExperiment
-  and fmi2EnterInitializationMode;
+* setup: instantiate every slave, fmi2SetupExperiment and
+  fmi2EnterInitializationMode, each start value set in the phase the FMI state
+  machines allow for its kind of variable (slaves/protocol.py, `start_phase`):
+  initial = "approx" before initialization mode, initial = "exact" (every
+  parameter) and inputs in it, as libcosim sets them;
 * initialize: the events due at the start, the algorithm's initial exchange,
   fmi2ExitInitializationMode, the first row;
 * step: the algorithm's step, the events due, then the point's observers;
@@ -44,7 +46,7 @@ from ..slaves.buffers import fast_view
 from ..slaves.fmi2 import Instance
 from ..slaves.fmi3 import Instance3
 from ..slaves.isolation import IsolatedInstance
-from ..slaves.protocol import Slave
+from ..slaves.protocol import Slave, StartPhase, start_phase
 from ..slaves.python_component import PythonInstance, load_class
 from ..slaves.sources import SourceInstance, read_source
 from ..wiring import Wiring
@@ -147,14 +149,20 @@ class Execution:
         make(self.slaves)
         system, e = self.system, self.experiment
         for slave in self.slaves.values():
-            for variable, value in system.starts.get(slave.name, []):
-                slave.set_start(variable, value)
+            self._set_starts(slave, StartPhase.INSTANTIATED)
             _start_buffers(system, slave)
         self.algorithm = choose(system, Exchange(system, self.slaves))
         self.events = ScheduledEvents(system.events, self.slaves, 1e-6 * e.step)
         for name, slave in self.slaves.items():
             slave.setup(e.start, e.stop_time(system.wiring.step_multiple(name)))
             slave.enter_initialization()
+            self._set_starts(slave, StartPhase.INITIALIZATION)
+
+    def _set_starts(self, slave: Slave, phase: StartPhase) -> None:
+        """The wiring's start values that FMI allows to be set in this phase (slaves/protocol.py)."""
+        for variable, value in self.system.starts.get(slave.name, []):
+            if start_phase(variable) is phase:
+                slave.set_start(variable, value)
 
     def initialize(self) -> None:
         """The events at the start, the initial exchange, fmi2ExitInitializationMode, the first row."""

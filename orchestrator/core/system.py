@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import fnmatch
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from .. import plugins
@@ -19,7 +19,7 @@ from ..errors import UserError, WiringError, did_you_mean, with_article
 from ..slaves.python_component import describe
 from ..slaves.sources import read_source
 from ..slaves.description import FmuInfo, Variable, check_binary, read_fmu
-from ..wiring import FMI_INTEGER, Coupling, ExchangeKind, MasterAlgorithm, Value, Wiring, shown
+from ..wiring import FMI_INTEGER, STEP_TOLERANCE, Coupling, ExchangeKind, MasterAlgorithm, Value, Wiring, shown
 
 
 @dataclass(frozen=True)
@@ -116,6 +116,7 @@ def resolve(wiring: Wiring, infos: dict[str, FmuInfo]) -> System:
         log_every = wiring.output.every(wiring.experiment.step)
     except ValueError as exc:
         raise WiringError(str(wiring.source), "output.interval", str(exc), "log every n-th step: n times the step")
+    wiring = checker.fixed_steps()
     system = System(wiring, infos, links, starts, events, logged, stop_when, order, exchange_order,
                     feedthrough, warnings, log_every, fail_when, loops)
     system.ports = _ports(system)
@@ -428,6 +429,29 @@ class _Checker:
             if component.step_multiple != 1:
                 raise self.fail("experiment.coupling", f"iterative coupling steps every component every step; "
                                 f"{name} has step_multiple = {component.step_multiple}")
+
+    def fixed_steps(self) -> Wiring:
+        """An FMU with canHandleVariableCommunicationStepSize = false never gets a shortened step:
+        with a stop off its grid (of step * step_multiple), the run stops at the last point every
+        such FMU reaches with full steps, as fmpy does, and says so in one warning."""
+        e = self.wiring.experiment
+        fixed = [name for name, info in self.infos.items() if not info.can_handle_variable_step]
+        if not fixed:
+            return self.wiring
+        whole = abs((e.stop - e.start) / e.step - e.steps) <= STEP_TOLERANCE
+        period = math.lcm(*(self.wiring.step_multiple(name) for name in fixed))
+        steps = (e.steps if whole else e.steps - 1) // period * period
+        if steps == e.steps:
+            return self.wiring
+        names = ", ".join(fixed)
+        why = f"{names} cannot take a shortened step (canHandleVariableCommunicationStepSize = false)"
+        if steps == 0:
+            raise self.fail("experiment.stop", f"{why}, and the experiment is shorter than one of its full "
+                            f"steps ({period * e.step:g} s)", "run at least one full step")
+        stop = e.start + steps * e.step
+        self.warnings.append(f"{why}: the run stops at t={stop:g} s, the last full step before "
+                             f"experiment.stop = {e.stop:g} s")
+        return replace(self.wiring, experiment=replace(e, stop=stop))
 
     def order(self, links: list[Link], feedthrough: set[str]) -> list[str]:
         """Sources first (they depend on nothing), then the components."""

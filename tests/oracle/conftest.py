@@ -21,9 +21,10 @@ def unpacked(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return tmp_path_factory.mktemp("oracle_unpacked")
 
 
-@pytest.fixture(scope="session", autouse=True)
+@pytest.fixture(scope="package", autouse=True)
 def fmu_cache(tmp_path_factory: pytest.TempPathFactory):
-    """The master unpacks into a temporary cache, never into the home folder."""
+    """The master unpacks into a temporary cache, never into the home folder; the tests after
+    this package see the environment as it was."""
     before = os.environ.get("AUVCOSIM_CACHE")
     os.environ["AUVCOSIM_CACHE"] = str(tmp_path_factory.mktemp("oracle_cache"))
     yield

@@ -20,7 +20,7 @@ tests="tests/oracle/test_modes.py tests/orchestrator/test_master.py tests/orches
        tests/orchestrator/test_generic_master.py tests/oracle/test_differential.py"
 for module in $modules; do
     .venv/bin/mutmut run --paths-to-mutate "$module" --tests-dir tests \
-        --runner "env ORACLE_EXAMPLES=20 AUVCOSIM_CACHE=$scratch/cache $scratch/.venv/bin/python -m pytest -x -q -p no:cacheprovider $(echo $tests)" || true
+        --runner "env ORACLE_EXAMPLES=20 $scratch/.venv/bin/python -m pytest -x -q -p no:cacheprovider $(echo $tests)" || true
     .venv/bin/mutmut results
 done
 echo "scratch copy: $scratch (remove with: git -C $root worktree remove --force $scratch)"

@@ -1,8 +1,7 @@
-"""The oracle's FMUs, built once per session, and a temporary FMU cache for the master."""
+"""The oracle's FMUs, built once per session (tests/conftest.py keeps the FMU cache temporary)."""
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
@@ -19,16 +18,3 @@ def oracle_fmus(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
 def unpacked(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """Where the reference unpacks the FMUs (its own folder: it shares nothing with the master)."""
     return tmp_path_factory.mktemp("oracle_unpacked")
-
-
-@pytest.fixture(scope="package", autouse=True)
-def fmu_cache(tmp_path_factory: pytest.TempPathFactory):
-    """The master unpacks into a temporary cache, never into the home folder; the tests after
-    this package see the environment as it was."""
-    before = os.environ.get("AUVCOSIM_CACHE")
-    os.environ["AUVCOSIM_CACHE"] = str(tmp_path_factory.mktemp("oracle_cache"))
-    yield
-    if before is None:
-        del os.environ["AUVCOSIM_CACHE"]
-    else:
-        os.environ["AUVCOSIM_CACHE"] = before

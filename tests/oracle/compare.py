@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import tomllib
 from pathlib import Path
 
 from tests.oracle import reference, subject
@@ -20,7 +21,7 @@ def differences(wiring: Path, unpacked: Path, out: Path, tolerance: float = 0.0)
     found = [] if status == "completed" else [f"status {status}"]
     if len(got) != len(expected):
         found.append(f"{len(got)} rows, the reference has {len(expected)}")
-    header = ["time", *(line for line in _logged(wiring))]
+    header = ["time", *tomllib.loads(wiring.read_text())["output"]["log"]]
     for ours, theirs in zip(got, expected):
         if float(ours[0]) != float(theirs[0]):
             found.append(f"time {ours[0]} where the reference has {theirs[0]}")
@@ -38,7 +39,3 @@ def _close(a: str, b: str, tolerance: float) -> bool:
         return False
     return abs(x - y) <= tolerance * max(1.0, abs(y))
 
-
-def _logged(wiring: Path) -> list[str]:
-    import tomllib
-    return tomllib.loads(wiring.read_text())["output"]["log"]

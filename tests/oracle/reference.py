@@ -273,10 +273,11 @@ class Reference:
                     self.exchange([p for p in everyone if self.own_point(p, k + 1)])
                 if (k + 1) % self.log_every == 0 or k + 1 == self.n:
                     rows.append(self.row(self.time(k + 1)))
-            return rows
-        finally:
             for p in fmus:
                 p.slave.terminate()
+            return rows
+        finally:  # after an error the standard allows no fmi2Terminate, only fmi2FreeInstance
+            for p in fmus:
                 p.slave.freeInstance()
 
     def advance(self, k: int, everyone: list[Participant]) -> None:

@@ -70,17 +70,22 @@ class Jacobi:
         self.all_single_rate = all(m == 1 for m in self.multiple.values())
         self.feedthrough = system.feedthrough
         self.coupling_statistics: LoopStatistics | None = None
+        self.at_point = self.exchange.exchange_order  # the slaves at a communication point of their own
 
     # -- the life cycle -------------------------------------------------------------
 
     def initialize(self) -> None:
-        """Exchange initial outputs to a fixed point; without the initial exchange, connected
-        inputs keep the start values their buffers were given."""
+        """Exchange initial outputs to a fixed point. Without the initial exchange, connected
+        inputs keep the start values their buffers were given, and every input is set once, in
+        initialization mode, so that an event at the start time acts there as a start value does."""
         if self.initial_exchange:
             bound = self.experiment.init_iterations
             if self.exchange.loop_statistics is not None:  # a loop is solved there too, to its tolerance
                 bound = max(bound, self.experiment.loop_iterations)
             self.exchange.settle(self.exchange.exchange_order, True, "initialization", self.t0, bound)
+        else:
+            for inst in self.exchange.order:
+                inst.push_inputs()
 
     def after_initialization(self) -> None:
         """Read the outputs as they are after fmi2ExitInitializationMode (an FMU may compute them
@@ -93,11 +98,16 @@ class Jacobi:
 
     def after_events(self, touched: set[str], t: float) -> None:
         """Each touched slave gets its inputs before its outputs are read, whether or not it has
-        connected inputs (an unconnected input may feed an output through)."""
+        connected inputs (an unconnected input may feed an output through). Only the slaves at
+        a communication point of their own at t are read: a slow one inside its step keeps the
+        outputs of its last point, and gets the inputs events set for its next step."""
         for name in touched:
-            if not self.exchange.slaves[name].feedthrough:  # else set in the exchange pass
+            if not self.exchange.slaves[name].feedthrough or self.exchange.slaves[name] not in self.at_point:
                 self.exchange.slaves[name].push_inputs()
-        self.exchange.consistent(t)
+        if self.all_single_rate:
+            self.exchange.consistent(t)
+        else:
+            self._exchange_at_points(self.at_point, t)
 
     # -- stepping -------------------------------------------------------------------
 
@@ -130,13 +140,19 @@ class Jacobi:
         if self.all_single_rate:
             self.exchange.consistent(self.experiment.time(k + 1))
             return terminated
-        read = [i for i in self.exchange.exchange_order if i.name in self.feedthrough or self.completes(i, k)]
-        if self.exchange.loop_statistics is not None:
-            self.exchange.settle(read, False, "output exchange", self.experiment.time(k + 1),
-                                 self.experiment.loop_iterations)
-        else:
-            self.exchange.pass_(read, False)
+        # a slow slave takes part only at its own points: there its inputs are set and its outputs
+        # read, feedthrough or not; in between its outputs hold (docs/wiring.md, step_multiple)
+        self.at_point = [i for i in self.exchange.exchange_order if self.completes(i, k)]
+        self._exchange_at_points(self.at_point, self.experiment.time(k + 1))
         return terminated
+
+    def _exchange_at_points(self, read: list[Slave], t: float) -> None:
+        """The consistent exchange among these slaves: one pass where the exchange order is exact,
+        else passes until no input changes (feedthrough slaves that feed each other)."""
+        if self.exchange.exact and self.exchange.loop_statistics is None:
+            self.exchange.pass_(read, False)
+        else:
+            self.exchange.settle(read, False, "output exchange", t, self.experiment.loop_iterations)
 
     def final_point(self, terminated: list[Slave], k: int) -> float | None:
         """The last valid point after slaves asked to terminate in the step from t_k: the
@@ -216,11 +232,19 @@ class GaussSeidel(Jacobi):
     def __init__(self, system: System, exchange: Exchange) -> None:
         super().__init__(system, exchange)
         stepped = {n: i for i, n in enumerate(system.order)}
-        self.post_sweep = [exchange.slaves[n] for n in system.exchange_order if n in system.feedthrough and any(
-            l.target == n and stepped[l.source] >= stepped[n] for l in system.links)]
+        again: set[str] = set()  # read again: a source stepped after it, or is itself read again
+        while True:
+            more = {n for n in system.feedthrough - again if any(
+                l.target == n and (stepped[l.source] >= stepped[n] or l.source in again) for l in system.links)}
+            if not more:
+                break
+            again |= more
+        self.post_sweep = [exchange.slaves[n] for n in system.exchange_order if n in again]
 
     def step(self, k: int) -> list[Slave]:
         t = self.t0 + k * self.h
+        if not self.all_single_rate:
+            self.at_point = [i for i in self.exchange.exchange_order if self.completes(i, k)]
         for inst in self.order:
             if not k % self.multiple[inst.name]:
                 inst.push_inputs()
@@ -229,11 +253,17 @@ class GaussSeidel(Jacobi):
             if self.completes(inst, k):
                 inst.pull_outputs()
                 self.exchange.propagate(inst)
+        # only slaves at a communication point of their own are read again (see Jacobi.step)
         if self.exchange.loop_statistics is not None:
-            self.exchange.settle(self.exchange.exchange_order, False, "output exchange",
-                                 self.experiment.time(k + 1), self.experiment.loop_iterations)
+            self.exchange.settle([i for i in self.exchange.exchange_order if self.completes(i, k)], False,
+                                 "output exchange", self.experiment.time(k + 1), self.experiment.loop_iterations)
         elif self.post_sweep:
-            self.exchange.pass_(self.post_sweep, False)
+            sweep = [i for i in self.post_sweep if self.completes(i, k)]
+            if self.exchange.exact:
+                self.exchange.pass_(sweep, False)
+            else:  # feedthrough slaves that feed each other: passes until their inputs hold
+                self.exchange.settle(sweep, False, "output exchange", self.experiment.time(k + 1),
+                                     self.experiment.loop_iterations)
         return []
 
 

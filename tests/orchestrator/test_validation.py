@@ -182,8 +182,9 @@ def test_validate_json_reports_each_signal_for_scripts(built_fmus):
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
     assert report["passed"] is True and report["exchange"] == "consistent"
-    assert [(s["name"], s["passed"], s["max_error"]) for s in report["signals"]] == [
-        ("delta_r", True, 0.0), ("delta_s", True, 0.0), ("n", True, 0.0)]
+    assert [(s["name"], s["passed"]) for s in report["signals"]] == [("delta_r", True), ("delta_s", True), ("n", True)]
+    # the reference was written on another CPU: its libm may round the last bit otherwise (5.6e-16 seen)
+    assert all(s["max_error"] < 1e-12 for s in report["signals"])
 
 
 def test_a_step_size_of_zero_takes_fmpys_output_interval(c_fmus, tmp_path):

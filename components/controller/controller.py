@@ -25,7 +25,7 @@ from .surge import SurgeLoop
 def _gains(p: ControllerParameters, loop: str) -> LoopGains:
     names = ("poles", "K_sigma", "Phi", "sta_lambda", "sta_W", "Q", "R") + (("k_5_9", "Phi_5_9") if loop != "depth"
                                                                           else ())
-    return LoopGains(*(getattr(p, f"{loop}_{name}") for name in names))
+    return LoopGains(*(getattr(p, f"{loop}_{name}") for name in names), sliding_order=p.sliding_order)
 
 
 def default_designs() -> list[tuple[Any, Any, tuple[float, ...]]]:
@@ -68,8 +68,9 @@ class AuvController:
 
     def state(self) -> tuple[float, ...]:
         """Everything that evolves: v and step per fin loop, speed integral, SDRE fallbacks and last min eig per loop,
-        and the last sigma per loop (NaN before the first step)."""
+        the last sigma per loop (NaN before the first step) and, for eq. 3.43, its derivatives estimated there."""
         last = tuple(math.nan if loop.sigma_last is None else loop.sigma_last for loop in (self.heading, self.depth))
+        last += self.heading.rates_last + self.depth.rates_last
         return (self.heading.v, self.depth.v, self.heading.h, self.depth.h, self.surge.integral,
                 float(self.heading.fallbacks),
                 float(self.depth.fallbacks), self.heading.min_eig, self.depth.min_eig, *last)

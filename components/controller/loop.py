@@ -1,4 +1,4 @@
-"""One fin loop: a subsystem under one of the six laws, with saturation and anti-windup.
+"""One fin loop: a subsystem under one of the nine laws, with saturation and anti-windup.
 
 Every law is u = u_eq + u_sw (eq. 3.11) with
 
@@ -19,8 +19,12 @@ and the switching term
 * SDRE: none;
 * hosmc_3_44b: eq. (3.44b) as printed, k_sigma = the fin limit
   (components/controller/thesis_laws.py);
-* sdre_hosmc_3_44b: the SDRE u_eq (3.56) with eq. (3.44b) on the chapter-3
-  surface h of (3.31): SDRE-HOSMC as literally as section 3.6 allows;
+* sdre_hosmc_3_44b: the SDRE u_eq (3.56) with eq. (3.44b) on the surface the
+  SDRE selects, h = P B / |P B| (sigma = B^T P x_tilde / |P B|, the switching
+  function of the bounded-input minimum principle, docs/controller.md);
+* hosmc_3_43 and sdre_hosmc_3_43: the same with eq. (3.43) of order
+  ``sliding_order`` in place of (3.44b), sigma's derivatives by backward
+  differences over the communication steps;
 
 and smc_5_9 replaces u_eq + u_sw by the printed fin law of eq. (5.9), heading
 and pitch only, k_sigma = the fin limit.
@@ -49,7 +53,7 @@ from .sdre import SdreSolution, SdreSolver
 from .subsystems import Subsystem
 from .supertwisting import anti_windup, implicit_step
 from .switching import SWITCHING_FUNCTIONS
-from .thesis_laws import heading_5_9, pitch_5_9, switching_3_44b
+from .thesis_laws import LEVANT_EPSILONS, LEVANT_P, heading_5_9, pitch_5_9, switching_3_43, switching_3_44b
 
 Vector = tuple[float, ...]
 Matrix = tuple[tuple[float, ...], ...]
@@ -68,6 +72,7 @@ class LoopGains:
     R: float
     k_5_9: float = 1.0       # k_psi or k_theta of eq. (5.9)
     Phi_5_9: float = 1.0     # Phi_psi or Phi_theta of eq. (5.9), rad
+    sliding_order: int = 3   # n of eq. (3.43)
 
 
 @dataclass(frozen=True)
@@ -96,15 +101,17 @@ class SlidingLoop:
         except ValueError as error:
             raise ValueError(f"{subsystem.name}_poles = {gains.poles!r}: {error}") from None
         self._f = SWITCHING_FUNCTIONS[switching]
-        self._sdre = law in ("sdre", "sdre_hosmc", "sdre_hosmc_3_44b")
+        self._sdre = law in ("sdre", "sdre_hosmc", "sdre_hosmc_3_44b", "sdre_hosmc_3_43")
         self._3_44b = law in ("hosmc_3_44b", "sdre_hosmc_3_44b")
-        self._chapter3_surface = law == "sdre_hosmc_3_44b"   # h of eq. 3.31 with the SDRE u_eq, not P B / |P B|
+        self._3_43 = law in ("hosmc_3_43", "sdre_hosmc_3_43")
+        self._order = gains.sliding_order     # eq. (3.43) needs sigma and its first n - 1 derivatives
         self._twisting = law in ("hosmc", "sdre_hosmc")
         self._sdc = subsystem.sdc(coefficients) if self._sdre else None
         self._solver = SdreSolver(gains.Q, gains.R) if self._sdre else None
         self.v = 0.0                                   # super-twisting integrator, rad
         self.h = sample_time                           # s, length of the last step advanced
         self.sigma_last: float | None = None           # sigma at the last step advanced (eq. 3.44b's sigma_dot)
+        self.rates_last: tuple[float, ...] = ()        # sigma_dot ... sigma^(n-2) there, as estimated (eq. 3.43)
         self.fallbacks = 0                             # steps without a valid Riccati solution
         self.min_eig = math.nan                        # smallest eigenvalue of the last P
         # the last good Riccati solution: the fallback gain, and the warm start of the next solve
@@ -112,7 +119,7 @@ class SlidingLoop:
         # Cache of the last solve: outputs() and advance() at one time point see the same inputs and warm start.
         self._memo: tuple[ControllerInputs, SdreSolution | None, SdreSolution, Matrix] | None = None
         # ... and of the last command, which the FMU asks for at every read after an input changed
-        self._last: tuple[ControllerInputs, float, float, float | None, LoopCommand] | None = None
+        self._last: tuple[ControllerInputs, float, float, float | None, LoopCommand, tuple[float, ...]] | None = None
         d = self.design
         self._hA = tuple(sum(map(mul, d.h, column)) for column in zip(*d.A))  # h^T A of the linear design
 
@@ -121,10 +128,10 @@ class SlidingLoop:
         h_step = self.h if step is None else step
         last = self._last
         if (last is not None and last[1] == h_step and last[2] == self.v and last[3] == self.sigma_last
-                and last[0] == x):
+                and last[5] == self.rates_last and last[0] == x):
             return last[4]
         c = self._command(x, h_step)
-        self._last = (x, h_step, self.v, self.sigma_last, c)
+        self._last = (x, h_step, self.v, self.sigma_last, c, self.rates_last)
         return c
 
     def _command(self, x: ControllerInputs, h_step: float) -> LoopCommand:
@@ -137,8 +144,6 @@ class SlidingLoop:
                 K, h, hB = good.K, good.h, good.hB
             else:
                 K, h, hB = self.design.k, self.design.h, self.design.hB
-            if self._chapter3_surface:
-                h, hB = self.design.h, self.design.hB
             hA = [sum(map(mul, h, column)) for column in zip(*A)]
         else:
             d = self.design
@@ -162,6 +167,9 @@ class SlidingLoop:
             # backward difference over the last step; none before the first step, where (3.44b) is (3.44a)
             sigma_dot = 0.0 if self.sigma_last is None else (sigma - self.sigma_last) / self.h
             u_unsat = u_eq + switching_3_44b(sigma, sigma_dot, limit)
+        elif self._3_43:
+            n = self._order
+            u_unsat = u_eq + switching_3_43(self._derivatives(sigma, n), limit, LEVANT_EPSILONS[n], LEVANT_P[n])
         elif self.law == "smc_5_9":
             u_unsat = (heading_5_9(x.psi, x.psi_d, x.theta, x.u, g.k_5_9, limit, g.Phi_5_9)
                        if self.subsystem.name == "heading"
@@ -170,9 +178,25 @@ class SlidingLoop:
             u_unsat = u_eq - g.K_sigma * self._f(sigma / g.Phi)
         return LoopCommand(sat(u_unsat, limit), u_unsat, sigma, s, v_next, solution)
 
+    def _derivatives(self, sigma: float, count: int) -> list[float]:
+        """(sigma, sigma_dot, ..., sigma^(count-1)): each a backward difference of the one before over the
+        last step; those without enough history (the first steps) are 0, so the law starts as (3.44a)."""
+        estimates = self._estimates(sigma, count)
+        return estimates + [0.0] * (count - len(estimates))
+
+    def _estimates(self, sigma: float, count: int) -> list[float]:
+        """sigma and the derivatives its history gives, at most count in all."""
+        estimates = [sigma]
+        if self.sigma_last is not None:
+            for previous in (self.sigma_last, *self.rates_last)[:count - 1]:
+                estimates.append((estimates[-1] - previous) / self.h)
+        return estimates
+
     def advance(self, h: float, x: ControllerInputs) -> None:
         """Integrate the state over a step h with the inputs x held."""
         c = self.command(x, h)
+        if self._3_43:  # sigma_dot ... sigma^(n-2) as estimated for this step (not the zeros of too short a history)
+            self.rates_last = tuple(self._estimates(c.sigma, self._order)[1:self._order - 1])
         self.v = c.v_next
         self.h = h
         self.sigma_last = c.sigma

@@ -13,7 +13,9 @@ from typing import NamedTuple
 
 from ..plant.coefficients import NPS_AUV_II, Coefficients
 
-LAWS = ("smc", "hosmc", "sdre", "sdre_hosmc", "hosmc_3_44b", "sdre_hosmc_3_44b", "smc_5_9")
+LAWS = ("smc", "hosmc", "sdre", "sdre_hosmc", "hosmc_3_44b", "sdre_hosmc_3_44b", "hosmc_3_43", "sdre_hosmc_3_43",
+        "smc_5_9")
+SLIDING_ORDERS = (2, 3, 4)   # n of eq. 3.43 with Levant's published constants (thesis_laws.LEVANT_EPSILONS)
 SWITCHING = ("sign", "sat", "tanh")
 DEPTH_MODES = ("depth", "pitch")
 OUTPUT_NAMES = ("delta_r", "delta_s", "n")
@@ -55,7 +57,7 @@ class ControllerParameters:
     switching gain and boundary layer of eqs. (3.13)-(3.15); sta_lambda and
     sta_W the super-twisting gains on s = sigma / (h^T B) (rad^0.5/s^0.5, rad/s);
     k_5_9 and Phi_5_9 the k_psi, Phi_psi (heading) and k_theta, Phi_theta
-    (pitch) of eq. (5.9);
+    (pitch) of eq. (5.9); sliding_order the n of eq. (3.43) (laws hosmc_3_43, sdre_hosmc_3_43);
     Q (diagonal of Q_x) and R (Q_u) the SDRE weights of eq. (3.45). The surge
     gains act on the speed error (surge_kp, 1; surge_ki, 1/s). sample_time is
     the step the super-twisting discretisation assumes until advance() has
@@ -92,6 +94,7 @@ class ControllerParameters:
     heading_Phi_5_9: float = math.radians(20.0)              # Phi_psi of eq. 5.9, rad: the fin limit
     pitch_k_5_9: float = 1.0                                 # k_theta of eq. 5.9, s/m
     pitch_Phi_5_9: float = math.radians(20.0)                # Phi_theta of eq. 5.9, rad
+    sliding_order: int = 3                                   # n of eq. 3.43, the lowest order 3.44b is not
     surge_kp: float = 8.0                                    # speed correction per speed error, 1
     surge_ki: float = 0.1                                    # 1/s
     rudder_limit: float = math.radians(20.0)                 # rad, as the plant's fin limit
@@ -108,6 +111,10 @@ class ControllerParameters:
                 raise ValueError(f"{name} = {value!r} is invalid; valid choices: {', '.join(choices)}")
         if self.depth_law == "smc_5_9" and self.depth_mode != "pitch":
             raise ValueError("depth_law = 'smc_5_9' needs depth_mode = 'pitch': eq. 5.9 has a pitch law, no depth law")
+        if isinstance(self.sliding_order, bool) or self.sliding_order not in SLIDING_ORDERS:
+            raise ValueError(f"sliding_order = {self.sliding_order!r} is invalid; valid: "
+                             f"{', '.join(map(str, SLIDING_ORDERS))} (n of eq. 3.43)")
+        object.__setattr__(self, "sliding_order", int(self.sliding_order))
         _positive("u0", self.u0, "m/s")
         for name, order in (("heading_poles", 3), ("depth_poles", 4), ("pitch_poles", 2)):
             object.__setattr__(self, name, _poles(name, getattr(self, name), order))

@@ -34,9 +34,12 @@ _VECTORS = {"heading_poles": ("pole", "1/s"), "depth_poles": ("pole", "1/s"), "p
             "heading_Q": ("Q", "1"), "depth_Q": ("Q", "1"), "pitch_Q": ("Q", "1")}
 _SCALARS = {
     "heading_law": (None, "smc, hosmc, sdre, sdre_hosmc, hosmc_3_44b (eq. 3.44b as printed), sdre_hosmc_3_44b "
-                          "(SDRE with eq. 3.44b) or smc_5_9 (eq. 5.9)"),
+                          "(SDRE with eq. 3.44b), hosmc_3_43, sdre_hosmc_3_43 (eq. 3.43 of order sliding_order) "
+                          "or smc_5_9 (eq. 5.9)"),
     "depth_law": (None, "smc, hosmc, sdre, sdre_hosmc, hosmc_3_44b (eq. 3.44b as printed), sdre_hosmc_3_44b "
-                        "(SDRE with eq. 3.44b) or smc_5_9 (eq. 5.9, depth_mode pitch)"),
+                        "(SDRE with eq. 3.44b), hosmc_3_43, sdre_hosmc_3_43 (eq. 3.43 of order sliding_order) "
+                        "or smc_5_9 (eq. 5.9, depth_mode pitch)"),
+    "sliding_order": ("1", "order n of the sliding mode of eq. 3.43 (2, 3 or 4), laws hosmc_3_43 and sdre_hosmc_3_43"),
     "switching": (None, "switching function of SMC: sign, sat or tanh (eqs. 3.13-3.15)"),
     "depth_mode": (None, "depth: track z_d; pitch: track theta_d (eq. 5.9)"),
     "u0": ("m/s", "design speed of the linear models (eqs. 3.33-3.34)"),

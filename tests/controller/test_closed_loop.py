@@ -23,8 +23,10 @@ T = {"heading": 60.0, "depth": 80.0}
 # it; a depth overshoot is also what a vehicle near the seabed cannot afford.
 OVERSHOOT_BOUND = {"heading": 5.0, "depth": 1.0}
 
-# every law but eq. 5.9 as printed, which turns away from the reference (docs/controller.md)
-TRACKING_LAWS = [law for law in LAWS if law != "smc_5_9"]
+# every law but eq. 5.9 as printed, which turns away from the reference, and eq. 3.43 as printed (n = 3), which
+# on the pole-placement surface settles 2 deg and 1.3 m beyond the step and on the SDRE's overshoots the depth
+# by 1.5 % (docs/controller.md; tests/controller/test_thesis_laws.py tests it against its equation)
+TRACKING_LAWS = [law for law in LAWS if law not in ("smc_5_9", "hosmc_3_43", "sdre_hosmc_3_43")]
 
 
 @functools.cache

@@ -8,8 +8,9 @@ import pytest
 from auv_cosim.components.controller import LAWS, AuvController, ControllerInputs, ControllerParameters
 from auv_cosim.components.controller.study import simulate
 
-# every law but eq. 5.9 as printed, which turns away from the reference (docs/controller.md)
-TRACKING_LAWS = [law for law in LAWS if law != "smc_5_9"]
+# every law but eq. 5.9 as printed, which turns away from the reference, and eq. 3.43 as printed on the
+# pole-placement surface, which holds theta 3.4 deg off at -10 deg (docs/controller.md)
+TRACKING_LAWS = [law for law in LAWS if law not in ("smc_5_9", "hosmc_3_43")]
 
 
 @pytest.mark.parametrize("law", TRACKING_LAWS)

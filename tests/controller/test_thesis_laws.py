@@ -1,10 +1,13 @@
-"""The thesis's laws as printed: eq. (3.44b) and eq. (5.9), each against its equation on a hand-computed case."""
+"""The thesis's laws as printed: eqs. (3.43), (3.44b) and (5.9), each against its equation on a hand-computed case."""
 
 import math
 
+import numpy as np
 import pytest
 
 from auv_cosim.components.controller import AuvController, ControllerInputs, ControllerParameters
+from auv_cosim.components.controller.study import simulate
+from auv_cosim.components.controller.thesis_laws import switching_3_43, switching_3_44b
 
 LIMIT = math.radians(20.0)     # the fin limit, which is k_sigma of both laws (thesis line 630)
 
@@ -81,10 +84,61 @@ def test_3_44b_a_rising_sigma_keeps_it():
     assert c.diagnostics(X)["delta_r_unsat"] == pytest.approx(-0.3568060499787348, abs=1e-12)
 
 
-def test_sdre_hosmc_3_44b_is_the_sdre_u_eq_plus_3_44b_on_the_chapter_3_surface():
-    # same inputs, same SDRE gain K(x): the commands differ by u_sw = -k_sigma sign(sigma) on the first step,
-    # sigma = h^T x_tilde with the pole-placement h (SIGMA > 0), not P B / |P B|
+def test_sdre_hosmc_3_44b_slides_on_the_surface_the_sdre_selects():
+    # sigma = B^T P x_tilde / |P B| with P the stabilizing CARE solution at the measured state (scipy here,
+    # independently of the controller's warm-started solver); then the SDRE command is -|P B| sigma / R
+    # (eq. 3.56), and 3.44b adds u_sw = -k_sigma sign(sigma) on the first step (no sigma history)
+    from scipy.linalg import solve_continuous_are
+    from auv_cosim.components.controller.sdc import HeadingSdc
+
+    p = ControllerParameters(heading_law="sdre_hosmc_3_44b")
+    A, B = (np.array(m) for m in HeadingSdc(p.coefficients).rows(X))
+    P = solve_continuous_are(A, B[:, None], np.diag(p.heading_Q), np.array([[p.heading_R]]))
+    PB = P @ B
+    sigma = PB @ np.array([X.v, X.r, X.psi - X.psi_d]) / np.linalg.norm(PB)
     sdre = AuvController(ControllerParameters(heading_law="sdre")).diagnostics(X)["delta_r_unsat"]
-    literal = AuvController(ControllerParameters(heading_law="sdre_hosmc_3_44b")).diagnostics(X)
-    assert literal["heading_sigma"] == pytest.approx(SIGMA, abs=1e-12)
-    assert literal["delta_r_unsat"] - sdre == pytest.approx(-LIMIT, abs=1e-12)
+    literal = AuvController(p).diagnostics(X)
+    assert literal["heading_sigma"] == pytest.approx(sigma, rel=1e-9)
+    assert sdre == pytest.approx(-np.linalg.norm(PB) * sigma / p.heading_R, rel=1e-9)
+    assert literal["delta_r_unsat"] - sdre == pytest.approx(-LIMIT * np.sign(sigma), abs=1e-12)
+
+
+def test_3_43_third_order_by_hand():
+    # sigma = 0.008, sigma_dot = -0.1: varpi_1 = -0.1 + 0.008^(2/3) = -0.06 < 0;
+    # O_2 = (0.008^2 + 0.1^3)^(1/6) = 0.31951, so varpi_2 = sigma_ddot - 2 O_2 = sigma_ddot - 0.63903
+    assert switching_3_43((0.008, -0.1, 0.5), LIMIT, (1.0, 2.0), 6) == LIMIT       # varpi_2 = -0.139
+    assert switching_3_43((0.008, -0.1, 0.7), LIMIT, (1.0, 2.0), 6) == -LIMIT      # varpi_2 = +0.061
+    assert switching_3_43((0.008, -0.1, 0.0), LIMIT, (1.0, 2.0), 6) == LIMIT       # sign(sigma) alone would say -
+
+
+def test_3_43_second_order_is_3_44b():
+    for sigma, sigma_dot in ((0.04, -0.1), (0.04, -0.3), (-0.09, 0.2), (-0.09, 0.4), (0.0, 0.0), (1e-6, -1e-4)):
+        assert switching_3_43((sigma, sigma_dot), LIMIT, (1.0,), 2) == switching_3_44b(sigma, sigma_dot, LIMIT)
+
+
+def test_3_43_of_order_2_runs_as_3_44b():
+    # the same closed loop to the bit: 3.44b is eq. 3.43 for n = 2 with Levant's eps_1 = 1
+    printed = simulate(ControllerParameters(heading_law="hosmc_3_44b", depth_law="hosmc_3_44b"), psi_d=0.5, T=20.0)
+    general = simulate(ControllerParameters(heading_law="hosmc_3_43", depth_law="hosmc_3_43", sliding_order=2),
+                       psi_d=0.5, T=20.0)
+    assert (printed[["psi", "delta_r", "delta_s"]].to_numpy() == general[["psi", "delta_r", "delta_s"]].to_numpy()).all()
+
+
+@pytest.mark.parametrize("sigma_ddot, u_sw", [(0.5, LIMIT), (0.7, -LIMIT)])
+def test_3_43_loop_takes_backward_differences(sigma_ddot, u_sw):
+    # sigma at the last three points: sigma_dot = -0.1 now and sigma_dot - sigma_ddot h one step before, so the
+    # second backward difference is sigma_ddot; with SIGMA: varpi_1 = -0.1 + SIGMA^(2/3) = -0.0604 and
+    # 2 O_2 = 2 (SIGMA^2 + 0.1^3)^(1/6) = 0.63883
+    c = AuvController(ControllerParameters(heading_law="hosmc_3_43", sliding_order=3))
+    sigma_1 = SIGMA + 0.1 * 0.05
+    sigma_0 = sigma_1 + (0.1 + sigma_ddot * 0.05) * 0.05
+    for t, sigma in ((0.0, sigma_0), (0.05, sigma_1)):
+        c.advance(t, 0.05, X._replace(psi=(sigma - SIGMA) / H[2]))
+    assert c.heading.rates_last == pytest.approx(((sigma_1 - sigma_0) / 0.05,), abs=1e-12)
+    assert c.diagnostics(X)["delta_r_unsat"] == pytest.approx(U_EQ + u_sw, abs=1e-12)
+
+
+@pytest.mark.parametrize("order", [1, 5, True, 2.5, "3"])
+def test_sliding_order_is_checked(order):
+    with pytest.raises(ValueError, match=r"sliding_order = .* is invalid; valid: 2, 3, 4 \(n of eq. 3.43\)"):
+        ControllerParameters(sliding_order=order)

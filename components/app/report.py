@@ -150,9 +150,46 @@ def _chapter3(out: Path, results: list[CampaignResult]) -> list[str]:
         "### Pole-placement gains\n", gains_table(),
         "### Case Studies I and II: heading\n", case_table(metrics, "heading"),
         "### Case Studies I and II: depth\n", case_table(metrics, "depth"),
+        *_like_for_like(out),
         "### Hydrodynamic-coefficient change, heading (thesis figure 3.15)\n", coefficient_table(metrics, "heading"),
         "### Hydrodynamic-coefficient change, depth (thesis figure 3.16)\n", coefficient_table(metrics, "depth"),
         "### Figures\n", _links(figures, out),
+    ]
+
+
+def _like_for_like(out: Path) -> list[str]:
+    """Case Study II like for like, on the cores (the decoupled plant is no FMU): every law on the decoupled
+    subsystems, then on the full 6-DOF plant, under the stated rules; then SMC under one change at a time."""
+    from ..controller.decoupled import K_SIGMA_RULE, SHORT, causes, like_for_like
+    from ..controller.table import causes_table, like_for_like_table, printed_gains_table
+
+    decoupled, full = like_for_like(), like_for_like("6dof")
+    lengths = dict(decoupled.groupby("subsystem")["T"].first())
+    changes = causes(lengths)
+    for name, frame in (("like_for_like", decoupled), ("like_for_like_6dof", full), ("causes", changes)):
+        frame.to_csv(out / f"{name}.csv", index=False)
+    rules = (f"K_sigma = the fin limit, {math.degrees(K_SIGMA_RULE):g} deg (thesis line 632: \"corresponding to "
+             "the maximum value of the controller input\"), for SMC; the other laws have no K_sigma. Run length T "
+             "= the first time at which our SMC's output RMS under the disturbance reaches the thesis's SMC value "
+             "(55.9469 deg, 8.4761 m): one number per step is fitted, every other one is a prediction. "
+             f"The {SHORT:g} s columns are our 6-DOF study's run length. Eq. 3.43 with n = 3 (Levant's constants).")
+    return [
+        "### Case Study II like for like: the decoupled subsystems (cores)\n",
+        "The thesis's set-up as printed (section 3.4, line 772): the decoupled heading (v, r, psi) and depth "
+        "(w, q, theta, z) subsystems, nonlinear as in its SDC forms (3.61)/(3.66) at u = 1.3 m/s, with 0.01*rand(1) "
+        "on each state derivative of the channel; ideal fins. " + rules + " Run on the cores in this process: "
+        "components/controller/decoupled.py.\n",
+        like_for_like_table(decoupled),
+        "### Case Study II, full 6-DOF plant under the same rules (cores)\n",
+        "The same laws, rules and steps on the full plant with its disturbance on all 12 state derivatives (the "
+        "rule's T fitted again on this plant's SMC).\n",
+        like_for_like_table(full),
+        "### Case Study II: which cause each number rules in or out (SMC)\n",
+        "One change at a time from the like-for-like set-up, at its run lengths; docs/controller.md reads them.\n",
+        causes_table(changes),
+        "The thesis's printed gains on our linear models: eigenvalues of A - B k^T beside the poles it says they "
+        "place.\n",
+        printed_gains_table(),
     ]
 
 

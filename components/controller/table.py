@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
+import numpy as np
 import pandas as pd
 
 from ..plant.coefficients import NPS_AUV_II, Coefficients
@@ -22,11 +23,13 @@ from .thesis_results import CASE_II_NOISE, COEFFICIENT_PERCENTS, COEFFICIENT_STU
 
 UNITS = {"heading": ("heading", "deg", "rudder"), "depth": ("depth", "m", "stern plane")}
 LAW_NAMES = {"smc": "SMC", "hosmc": "HOSMC", "sdre": "SDRE", "sdre_hosmc": "SDRE-HOSMC",
-             "hosmc_3_44b": "HOSMC (3.44b)", "sdre_hosmc_3_44b": "SDRE-HOSMC (3.44b)", "smc_5_9": "SMC (5.9)"}
+             "hosmc_3_44b": "HOSMC (3.44b)", "sdre_hosmc_3_44b": "SDRE-HOSMC (3.44b)", "hosmc_3_43": "HOSMC (3.43)",
+             "sdre_hosmc_3_43": "SDRE-HOSMC (3.43)", "smc_5_9": "SMC (5.9)"}
 
 # the switching each law uses whatever the `switching` parameter says (loop.py): only SMC reads it
 FIXED_SWITCHING = {"hosmc": "super-twisting", "sdre_hosmc": "super-twisting", "sdre": "none",
-                   "hosmc_3_44b": "sign (3.44b)", "sdre_hosmc_3_44b": "sign (3.44b)", "smc_5_9": "sat (5.9)"}
+                   "hosmc_3_44b": "sign (3.44b)", "sdre_hosmc_3_44b": "sign (3.44b)", "hosmc_3_43": "sign (3.43)",
+                   "sdre_hosmc_3_43": "sign (3.43)", "smc_5_9": "sat (5.9)"}
 
 # our law -> the thesis's law whose published numbers it stands beside: 3.44b is the thesis's HOSMC as printed
 THESIS_COUNTERPART = {"hosmc_3_44b": "hosmc", "sdre_hosmc_3_44b": "sdre_hosmc"}
@@ -91,6 +94,48 @@ def gains_table(u0: float = 1.3, coefficients: Coefficients = NPS_AUV_II) -> str
         d = sliding_surface(A_sub, B_sub, tuple(poles))
         rows.append([label, _vector(poles), _vector(d.k), _vector(thesis) if thesis else "-", _vector(d.h), d.hB])
     return markdown(["model", "poles", "k (ours)", "k (thesis)", "h (ours)", "h^T B"], rows)
+
+
+def like_for_like_table(results: pd.DataFrame) -> str:
+    """Case Study II under the stated rules (decoupled.like_for_like): per subsystem and law, RMS over the
+    rule's run length T beside the thesis's (figures 3.12/3.14), and over 100 s."""
+    header = ["step", "law", "T (s)", "RMS output", "thesis", "RMS fin (deg)", "thesis", "RMS output, 100 s",
+              "RMS fin, 100 s (deg)"]
+    rows = []
+    for _, m in results.iterrows():
+        thesis = CASE_II_NOISE[m["subsystem"]].get(THESIS_COUNTERPART.get(m["law"], m["law"]))
+        name, unit, _ = UNITS[m["subsystem"]]
+        rows.append([f"{name} ({unit})", LAW_NAMES[m["law"]], m["T"], m["rms_output"], thesis[0] if thesis else None,
+                     m["rms_actuator"], thesis[1] if thesis else None, m["rms_output_short"],
+                     m["rms_actuator_short"]])
+    return markdown(header, rows)
+
+
+def causes_table(results: pd.DataFrame) -> str:
+    """SMC under one change at a time from the like-for-like set-up (decoupled.causes), the thesis's first."""
+    header = ["variant", "cause tested", "T heading (s)", "RMS heading (deg)", "RMS rudder (deg)", "T depth (s)",
+              "RMS depth (m)", "RMS stern plane (deg)"]
+    heading, depth = CASE_II_NOISE["heading"]["smc"], CASE_II_NOISE["depth"]["smc"]
+    rows: list[list[object]] = [["thesis (figures 3.12, 3.14)", "-", None, heading[0], heading[1], None, depth[0],
+                                 depth[1]]]
+    rows += [[m["variant"], m["cause"] or "-", m["heading_T"], m["heading_output"], m["heading_actuator"],
+              m["depth_T"], m["depth_output"], m["depth_actuator"]] for _, m in results.iterrows()]
+    return markdown(header, rows)
+
+
+def printed_gains_table(u0: float = 1.3, coefficients: Coefficients = NPS_AUV_II) -> str:
+    """Closed-loop eigenvalues A - B k^T of the thesis's printed gains on our linear models, beside the poles
+    it says they place (captions of figures 3.6-3.9): whether its runs can have used this model's scaling."""
+    from ..plant.linear import heading_model
+
+    A, B = depth_model(u0, coefficients)
+    models = [("heading (v, r, psi)", heading_model(u0, coefficients), HEADING_GAINS),
+              ("depth (q, theta, z)", (A[1:, 1:], B[1:]), DEPTH_GAINS)]
+    rows = []
+    for label, (A_sub, B_sub), (gains, poles) in models:
+        closed = np.linalg.eigvals(A_sub - np.outer(B_sub, gains))
+        rows.append([label, _vector(gains), _vector(poles), _vector(sorted(closed.real))])
+    return markdown(["model", "k (thesis)", "poles (thesis)", "eigenvalues of A - B k^T on ours (real parts)"], rows)
 
 
 def cost_table(costs: Mapping[str, float]) -> str:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
@@ -107,8 +109,29 @@ def test_shipped_references_are_current(tmp_path):
     fresh = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file())
     assert fresh == sorted(p.relative_to(SHIPPED) for p in SHIPPED.rglob("*") if p.is_file())
     for file in fresh:
-        assert (tmp_path / file).read_text() == (SHIPPED / file).read_text(), \
+        assert _same_numbers((tmp_path / file).read_text(), (SHIPPED / file).read_text()), \
             f"{file}: regenerate with python -m auv_cosim.components.crosscheck examples/validation"
+
+
+def _same_numbers(fresh: str, shipped: str) -> bool:
+    """The same text, but for numbers that differ in their last bits: the references were written on
+    another CPU, whose libm may round a last bit otherwise (a last digit of AuvController's depth step)."""
+    a, b = fresh.splitlines(), shipped.splitlines()
+    if len(a) != len(b):
+        return False
+    for line_a, line_b in zip(a, b):
+        cells_a, cells_b = line_a.split(","), line_b.split(",")
+        if len(cells_a) != len(cells_b):
+            return False
+        for x, y in zip(cells_a, cells_b):
+            if x == y:
+                continue
+            try:
+                if not math.isclose(float(x), float(y), rel_tol=1e-12, abs_tol=1e-15):
+                    return False
+            except ValueError:
+                return False
+    return True
 
 
 _FMPY_REFERENCE = """

@@ -78,3 +78,11 @@ def printable(path: Path) -> str:
 def one_line(text: str) -> str:
     """A message folded onto one line: an FMU's or an exception's text may span several."""
     return " ".join(text.split())
+
+
+CUT = 200  # characters of a value a message quotes
+
+
+def cut(text: str, limit: int = CUT) -> str:
+    """A value as a message quotes it: a huge one cut, saying how long it was."""
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text):,} characters)"

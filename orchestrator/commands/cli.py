@@ -13,10 +13,11 @@ import signal
 import sys
 import traceback
 from pathlib import Path
+from collections.abc import Callable
 from typing import Any, NoReturn
 
-from .. import __version__, plugins
-from ..errors import Interrupted, UserError, one_line
+from .. import __version__, plugins, supervisor
+from ..errors import Interrupted, SimulationError, UserError, one_line
 from ..exits import EXIT_BUG, EXIT_FAILED, EXIT_USAGE
 
 # One module per command, in the order --help lists them; each has register(subparsers, common)
@@ -37,16 +38,33 @@ def _main(argv: list[str] | None) -> int:
     for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):  # from start-up on: one line, 128 + signal
         signal.signal(signum, _raise_interrupted)
     args = argparse.Namespace(debug=False)
-    try:
+
+    def parse_and_run() -> int:
+        nonlocal args
         parser = _parser(sys.argv[1:] if argv is None else argv)
         if "_ARGCOMPLETE" in os.environ:  # a shell asking for completions; importing argcomplete costs 50 ms otherwise
             import argcomplete
 
             argcomplete.autocomplete(parser)
         args = parser.parse_args(argv)
+        if getattr(args, "supervised", False) and supervisor.enabled():  # a run: in a child (supervisor.py)
+            return supervisor.supervised(lambda: _reported(lambda: args.handler(args), lambda: args.debug))
         return args.handler(args)
+
+    return _reported(parse_and_run, lambda: args.debug)
+
+
+def _reported(task: Callable[[], int], debug: Callable[[], bool]) -> int:
+    """task()'s exit status; an error it raises as one line on stderr and the status for its kind."""
+    try:
+        return task()
+    except SimulationError as exc:  # a run that failed before it began (a component's import called sys.exit)
+        if debug():
+            traceback.print_exc()
+        print(f"auv-cosim: failed: {one_line(str(exc))}", file=sys.stderr)
+        return EXIT_FAILED
     except UserError as exc:
-        if args.debug:
+        if debug():
             traceback.print_exc()
         print(f"auv-cosim: error: {one_line(str(exc))}", file=sys.stderr)
         return EXIT_USAGE
@@ -60,12 +78,12 @@ def _main(argv: list[str] | None) -> int:
         print("auv-cosim: error: the output pipe was closed before everything was written", file=sys.stderr)
         return EXIT_FAILED
     except OSError as exc:  # the environment's: a full disk, a folder that vanished, a name too long
-        if args.debug:
+        if debug():
             traceback.print_exc()
         print(f"auv-cosim: error: {_os_error(exc)}", file=sys.stderr)
         return EXIT_FAILED
     except Exception as exc:
-        if args.debug:
+        if debug():
             traceback.print_exc()
         print(f"auv-cosim: internal error: {type(exc).__name__}: {one_line(str(exc))} (rerun with --debug for the traceback "
               "and report it)", file=sys.stderr)

@@ -36,7 +36,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     run.add_argument("--isolate", action="store_true",
                      help="run every FMU in a worker process of its own, so that a crash or hang inside one "
                           "ends the run with a message and a complete CSV (docs/reliability.md)")
-    run.set_defaults(handler=_run)
+    run.set_defaults(handler=_run, supervised=True)  # a crash in a component is reported (supervisor.py)
 
 
 def _run(args: argparse.Namespace) -> int:

@@ -38,6 +38,7 @@ from .point import FailCondition, NanCheck, Pacing, PointObserver, StopCondition
 from .pool import InstancePool
 from .realtime import Lateness
 from .system import System, load_infos, parse_value, resolve
+from .. import supervisor
 from ..errors import SimulationError
 from ..results.metadata import write_metadata
 from ..results.observers import CsvObserver, Observer, ProgressObserver, WriteError, output_folder
@@ -95,6 +96,7 @@ def run(wiring: Wiring, out_dir: Path, progress: bool = False, say: Callable[[st
         say(f"warning: {warning}")
     e = wiring.experiment
     csv = out_dir / "results.csv"
+    supervisor.note_results(csv)
     recorders: list[Observer] = [CsvObserver(csv), *observers]
     if progress:
         recorders.append(ProgressObserver(e.start, e.stop, e.steps + 1))
@@ -255,6 +257,7 @@ class Execution:
         for recorder in self.started:
             recorder.finish()
         stop_signals.remove_marked_folders()
+        supervisor.finished(128 + signum)
         print(f"auv-cosim: {stop_signals.describe(signum)} after t={self.t_end:g} s while an FMU call did not "
               f"return; results up to t={self.t_end:g} s in {self.csv}", file=sys.stderr, flush=True)
         os._exit(128 + signum)
@@ -281,7 +284,9 @@ def instantiate(system: System, say: Callable[[str], None], verbose: bool, isola
         ports = system.ports[name]
         if component.python_class:  # in process, whatever the isolation (python_component.py)
             cls = load_class(component.fmu, component.python_class)
+            supervisor.note(name, "instantiating it")
             slaves[name] = PythonInstance(name, system.infos[name], cls, on_log, ports.inputs, ports.outputs)
+            supervisor.trace(slaves[name], "python")
             continue
         kind, pooled = _fmu_kind(system, name, isolate_all)
 
@@ -291,10 +296,15 @@ def instantiate(system: System, say: Callable[[str], None], verbose: bool, isola
             return kind(name, system.infos[name], unzipped[fmu], on_log, system.ports[name].inputs,
                         system.ports[name].outputs)
 
+        in_process = kind is Instance or kind is Instance3  # an isolated one's death is its worker's, survived
+        if in_process:
+            supervisor.note(name, "fmi3InstantiateCoSimulation" if kind is Instance3 else "fmi2Instantiate")
         if pool is None or not pooled:
             slaves[name] = make()
         else:
             slaves[name] = pool.instance(pool.key(name, component.fmu, ports.inputs, ports.outputs), on_log, make)
+        if in_process:
+            supervisor.trace(slaves[name], "fmi3" if kind is Instance3 else "fmi2")
     for name, source in system.wiring.sources.items():
         info, signals = read_source(source, system.wiring.source)
         slaves[name] = SourceInstance(name, info, signals, source, system.ports[name].outputs)

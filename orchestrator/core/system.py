@@ -14,8 +14,8 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from .. import plugins
-from ..errors import UserError, WiringError, did_you_mean, with_article
+from .. import plugins, supervisor
+from ..errors import SimulationError, UserError, WiringError, did_you_mean, with_article
 from ..slaves.python_component import describe
 from ..slaves.sources import read_source
 from ..slaves.description import FmuInfo, Variable, check_binary, read_fmu
@@ -76,8 +76,11 @@ def load_infos(wiring: Wiring) -> dict[str, FmuInfo]:
     infos = {}
     for name, component in wiring.components.items():
         if component.python_class:  # runs in process: its interface from its class (python_component.py)
+            supervisor.note(name, f"importing {component.fmu.name}")
             try:
                 infos[name] = describe(component.fmu, component.python_class)
+            except SimulationError as exc:  # its code ended the process (sys.exit): a failed run, not bad input
+                raise SimulationError(f"{name}: {exc}", name) from None
             except UserError as exc:
                 raise WiringError(str(wiring.source), f"components.{name}.python", str(exc)) from None
             continue

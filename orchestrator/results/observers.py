@@ -54,33 +54,21 @@ class CsvObserver:
     """Streams rows to a CSV file: ``time`` first, then ``component.variable``.
 
     Numbers are written with repr (shortest round trip), Booleans as 0/1,
-    Enumerations as their value, Strings quoted by the csv module's rules.
-    A row's values are kept as they come and formatted in blocks of up to
-    ``BLOCK`` rows by one %-format, the hot path of a run (one call per block
-    costs less than one per row; the text is the same); the columns that hold
-    strings are found in the first row (their buffers hold str). Rows are
-    written whole, at least every ``flush_seconds`` of wall time and on
-    finish, each time in one write of complete lines, the block begun so far
-    included: a process killed at any moment leaves a valid CSV that lacks at
-    most the rows of the last ``flush_seconds`` (measured in
-    benchmarks/isolation.py, docs/reliability.md).
+    Enumerations as their value, Strings quoted by the csv module's rules
+    (the columns that hold strings are found in the first row). Each row is
+    handed to the kernel by one ``os.write`` of its whole line as soon as it
+    is observed, before the master calls into a component again: a process
+    that dies at any moment, by a segfault in an FMU or SIGKILL, leaves every
+    completed row in the file and never half a row (docs/reliability.md;
+    the cost, one system call per row, is measured by benchmarks/durability.py).
     """
 
-    BLOCK = 64
-
-    def __init__(self, path: Path, flush_seconds: float = 0.5) -> None:
+    def __init__(self, path: Path) -> None:
         self.path = path
-        self._flush_seconds = flush_seconds
         self._fd = -1
         self._row_format = ""
-        self._block_format = ""
-        self._width = self._block_size = 0  # values in a row, its time included, and in a block
         self._texts: tuple[int, ...] | None = None  # indices of the String columns, from the first row
-        self._block: list[Any] = []  # the values of the rows not formatted yet, row after row, each time first
-        self._pending: list[str] = []  # text not written yet: the header, blocks of rows
-        self._last_flush = 0.0
         self._size = 0  # bytes of whole rows in the file
-        self._times: list[float | None] = []  # of the formatted pending rows (None: the header)
         self.written_until: float | None = None  # time of the last row in the file
         self.rows = 0
 
@@ -90,81 +78,44 @@ class CsvObserver:
             self._fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o666)
         except OSError as exc:
             raise WriteError(f"cannot write {self.path}: {exc.strerror or exc}") from None
-        self._pending = [",".join(csv_field(c) for c in ["time", *columns]) + "\n"]
-        self._times = [None]
-        self._flush()
+        self._write((",".join(csv_field(c) for c in ["time", *columns]) + "\n").encode("utf-8"), None)
 
     def observe(self, t: float, row: list[Any]) -> None:
         if self._texts is None:
             self._texts = tuple(i for i, value in enumerate(row) if isinstance(value, str))
-            # one row's format: the time as on the step grid (grid_text), then repr of the values (shortest
-            # round-trip floats, and ints) and %s of the quoted strings
+            # the time as on the step grid (grid_text), then repr of the values (shortest round-trip
+            # floats, and ints) and %s of the quoted strings
             self._row_format = ",".join(["%s", *("%s" if isinstance(v, str) else "%r" for v in row)]) + "\n"
-            self._block_format = self._row_format * self.BLOCK
-            self._width = 1 + len(row)
-            self._block_size = self._width * self.BLOCK
         if self._texts:
             row = list(row)
             for i in self._texts:
                 row[i] = csv_field(row[i])
-        block = self._block
-        block.append(t)
-        block += row
-        self.rows += 1
-        if len(block) == self._block_size:
-            self._format_block()
-        if time.perf_counter() - self._last_flush > self._flush_seconds:
-            self._flush()
+        line = (self._row_format % (grid_text(t), *row)).encode("utf-8")
+        if self._fd >= 0:  # not finished meanwhile (a signal's handler that ends the run, stopping.py)
+            self._write(line, t)
+            self.rows += 1
 
-    def _format_block(self) -> None:
-        """The rows observed since the last block, as text in the pending writes. The block is taken
-        away first, so that a signal's handler that finishes the run meanwhile formats no row twice."""
-        block, self._block, width = self._block, [], self._width
-        rows = len(block) // width
-        del block[rows * width:]  # a row begun when a signal's handler finishes the run is not one
-        times = block[::width]
-        block[::width] = map(grid_text, times)
-        self._times += times
-        text = self._block_format if rows == self.BLOCK else self._row_format * rows
-        self._pending.append(text % tuple(block))
-
-    def _flush(self) -> None:
-        if self._block:
-            self._format_block()
-        if not self._pending:  # finish right after a flush
-            return
-        data = "".join(self._pending).encode("utf-8")
-        times, self._times = self._times, []
-        self._pending.clear()
-        view, done = memoryview(data), 0
+    def _write(self, data: bytes, t: float | None) -> None:
         try:
+            done = os.write(self._fd, data)
             while done < len(data):
-                done += os.write(self._fd, view[done:])
+                done += os.write(self._fd, data[done:])
         except OSError as exc:  # a full disk: keep the whole rows, cut a row the disk took only part of
-            whole = data.rfind(b"\n", 0, done) + 1
             try:
-                os.ftruncate(self._fd, self._size + whole)
+                os.ftruncate(self._fd, self._size)
             except OSError:  # not a regular file (/dev/full)
                 pass
             os.close(self._fd)
             self._fd = -1
-            rows = data.count(b"\n", 0, whole)
-            if rows:
-                self.written_until = times[rows - 1]
             raise WriteError(f"cannot write {self.path}: {exc.strerror or exc}", time=self.written_until) from None
         self._size += len(data)
-        if times[-1] is not None:
-            self.written_until = times[-1]
-        self._last_flush = time.perf_counter()
+        if t is not None:
+            self.written_until = t
 
     def finish(self) -> None:
         if self._fd >= 0:
-            try:
-                self._flush()
-            finally:
-                if self._fd >= 0:
-                    os.close(self._fd)
-                    self._fd = -1
+            fd, self._fd = self._fd, -1
+            os.close(fd)
 
 
 class ProgressObserver:

@@ -29,7 +29,7 @@ from xml.etree.ElementTree import tostring
 
 from fmpy import read_model_description
 
-from ..errors import SimulationError, UserError, did_you_mean, missing_file, one_line, printable
+from ..errors import Interrupted, SimulationError, UserError, cut, did_you_mean, missing_file, one_line, printable
 from .buffers import ACCESSOR, make_buffers
 from .protocol import COMPLETE, TERMINATE, StepResult
 from .status import ERROR, STATUS, fmu_message
@@ -68,11 +68,22 @@ def _module(path: Path) -> ModuleType:
     sys.modules[key] = module
     try:
         spec.loader.exec_module(module)
-    except Exception as exc:  # the user's code: any exception is theirs to fix
+    except Interrupted:
+        del sys.modules[key]
+        raise
+    except BaseException as exc:  # the user's code: any exception is theirs to fix; sys.exit fails the run
         del sys.modules[key]
         line = _user_line(exc, path)
-        raise UserError(f"{path}{line}: importing it raised {type(exc).__name__}: {one_line(str(exc))}") from None
+        error = SimulationError if isinstance(exc, (SystemExit, KeyboardInterrupt)) else UserError
+        raise error(f"{printable(path)}{line}: importing it {_raised(exc)}") from None
     return module
+
+
+def _raised(exc: BaseException) -> str:
+    """What the user's code did, for a message: 'called sys.exit(3)', 'raised ValueError: ...'."""
+    if isinstance(exc, SystemExit):
+        return f"called sys.exit({cut(repr(exc.code)) if exc.code is not None else ''})"
+    return f"raised {type(exc).__name__}: {cut(one_line(str(exc)))}".removesuffix(": ")
 
 
 def _user_line(exc: BaseException, path: Path) -> str:
@@ -88,9 +99,11 @@ def describe(path: Path, name: str) -> FmuInfo:
     cls = load_class(path, name)
     try:
         root = cls(instance_name=name, resources=None).to_xml()
-    except Exception as exc:
-        raise UserError(f"{path}: {name}'s modelDescription failed: {type(exc).__name__}: {one_line(str(exc))}") \
-            from None
+    except Interrupted:
+        raise
+    except BaseException as exc:
+        error = SimulationError if isinstance(exc, (SystemExit, KeyboardInterrupt)) else UserError
+        raise error(f"{printable(path)}: {name}'s modelDescription {_raised(exc)}") from None
     with tempfile.TemporaryDirectory(prefix="auvcosim_python_") as tmp:
         xml = Path(tmp) / "modelDescription.xml"
         xml.write_bytes(tostring(root, encoding="utf-8", xml_declaration=True))
@@ -123,11 +136,12 @@ class PythonInstance:
     def _call(self, what: str, action: Callable[[], Any], time: float | None = None) -> Any:
         try:
             result = action()
-        except Exception as exc:  # the user's code: reported as the FMU's error would be
+        except Interrupted:  # a stop signal, the master's (orchestrator/core/stopping.py)
+            raise
+        except BaseException as exc:  # the user's code, also sys.exit and KeyboardInterrupt: the run fails
             self._drain()
             when = f" at t={time:g} s" if time is not None else ""
-            raise SimulationError(f"{self.name}: {what}{when} raised {type(exc).__name__}: {one_line(str(exc))}",
-                                  self.name, time) from None
+            raise SimulationError(f"{self.name}: {what}{when} {_raised(exc)}", self.name, time) from None
         self._drain()
         return result
 

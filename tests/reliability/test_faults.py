@@ -99,17 +99,6 @@ def test_an_explicitly_isolated_component_is_bit_for_bit_the_same_as_in_process(
     assert (tmp_path / "isolated" / "results.csv").read_bytes() == (tmp_path / "inside" / "results.csv").read_bytes()
 
 
-def test_an_in_process_crash_leaves_a_valid_csv_without_a_partial_row(fault_fmu, tmp_path):
-    """Not isolated, a segfault kills the master too (docs/reliability.md): the CSV then holds
-    complete rows up to its last flush, never half a row."""
-    out = tmp_path / "out"
-    done = run_cli("run", str(fault_system(tmp_path, fault_fmu, "segfault", at=3000.0, stop=4000.0)),
-                   "-o", str(out), "-q", "--no-plots")
-    assert done.returncode == -signal.SIGSEGV
-    rows = complete_rows(out / "results.csv")
-    assert all(row[0] < 3000.0 + 1e-6 for row in rows)
-
-
 def _start(args: list[str], env: dict[str, str] | None = None) -> subprocess.Popen[str]:
     return subprocess.Popen([sys.executable, "-m", "auv_cosim.orchestrator", *args], cwd=ROOT, text=True,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
@@ -241,19 +230,18 @@ def test_isolation_settings_are_checked(fault_fmu, tmp_path, experiment, isolate
     assert str(caught.value) == f"{wiring}: {key}: {message}"
 
 
-@pytest.mark.parametrize("flush_seconds", [-1.0, 0.5, float("inf")])  # every row, the policy, at the end only
-def test_the_csv_holds_every_row_whatever_the_flush_moment(tmp_path, flush_seconds):
+def test_each_row_is_in_the_file_as_soon_as_it_is_observed(tmp_path):
+    """Handed to the kernel before the master calls a component again: a crash then costs no row."""
     from auv_cosim.orchestrator.results.observers import CsvObserver
 
-    observer = CsvObserver(tmp_path / "results.csv", flush_seconds=flush_seconds)
-    observer.start(["a.y"])
-    rows = 2 * CsvObserver.BLOCK + 5  # rows are formatted in blocks: two whole ones and a part
-    for k in range(rows):
-        observer.observe(0.1 * k, [float(k)])
-    observer.finish()  # also right after a flush
-    assert (tmp_path / "results.csv").read_text().splitlines() == ["time,a.y"] + [
-        f"{float(f'{0.1 * k:.15g}')!r},{float(k)!r}" for k in range(rows)]
-    assert observer.written_until == 0.1 * (rows - 1)
+    observer = CsvObserver(tmp_path / "results.csv")
+    observer.start(["a.y", "a.s"])
+    for k in range(5):
+        observer.observe(0.1 * k, [float(k), f"x,{k}"])
+        assert (tmp_path / "results.csv").read_text().splitlines() == ["time,a.y,a.s"] + [
+            f'{float(f"{0.1 * i:.15g}")!r},{float(i)!r},"x,{i}"' for i in range(k + 1)]
+    observer.finish()
+    assert observer.written_until == 0.1 * 4 and observer.rows == 5
 
 
 def test_a_run_finished_while_a_row_is_being_logged_keeps_the_whole_rows(tmp_path):

@@ -553,7 +553,7 @@ def _sources(r: TableReader, table: dict[str, Any], base: Path, components: dict
             r.string(f"{key}.types.{column}", kind, ("Real", "Integer", "Boolean"))
         sources[name] = Source(
             name=name,
-            csv=(base / r.string(f"{key}.csv", spec["csv"])).resolve() if "csv" in spec else None,
+            csv=r.path(f"{key}.csv", spec["csv"], base) if "csv" in spec else None,
             constant=dict(constant),
             interpolation=r.string(f"{key}.interpolation", spec.get("interpolation", "linear"), INTERPOLATIONS),
             extrapolation=r.string(f"{key}.extrapolation", spec.get("extrapolation", "hold"), EXTRAPOLATIONS),

@@ -88,7 +88,8 @@ def _simulate(args: argparse.Namespace, wiring: Wiring) -> int:
             for figure in figures:
                 print(f"plot:    {figure}")
         return EXIT_OK
-    partial = f"; results up to t={result.end_time:g} s in {result.csv}" if result.csv.is_file() else ""
+    partial = (f"; results up to t={result.written_until:g} s in {result.csv}" if result.written_until is not None
+               else f"; no row was written to {result.csv}")
     what = result.message if result.status == "interrupted" else f"{result.status}: {result.message}"
     print(f"auv-cosim: {one_line(what)}{partial}", file=sys.stderr)
     return 128 + result.signal if result.status == "interrupted" else EXIT_FAILED

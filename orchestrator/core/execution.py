@@ -69,6 +69,7 @@ class RunResult:
     lateness: Lateness | None = None  # of a paced run (experiment.real_time)
     loops: LoopStatistics | None = None  # passes and residuals of the algebraic loop solves
     coupling: LoopStatistics | None = None  # repetitions of the steps under iterative coupling
+    written_until: float | None = None  # the time of the CSV's last row; None: no row was written
 
     @property
     def ok(self) -> bool:
@@ -268,7 +269,8 @@ class Execution:
                          self.system, self.step_time, self.system.warnings, self.signal,
                          self.pacing.lateness() if self.pacing is not None else None,
                          algorithm.exchange.loop_statistics if algorithm is not None else None,
-                         algorithm.coupling_statistics if algorithm is not None else None)
+                         algorithm.coupling_statistics if algorithm is not None else None,
+                         self.recorders[0].written_until)  # the CsvObserver's
 
 
 # -- set-up -------------------------------------------------------------------------

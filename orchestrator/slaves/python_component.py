@@ -29,7 +29,8 @@ from xml.etree.ElementTree import tostring
 
 from fmpy import read_model_description
 
-from ..errors import Interrupted, SimulationError, UserError, cut, did_you_mean, missing_file, one_line, printable
+from ..errors import (Interrupted, SimulationError, UserError, cut, did_you_mean, missing_file, one_line, printable,
+                      with_article)
 from .buffers import ACCESSOR, make_buffers
 from .protocol import COMPLETE, TERMINATE, StepResult
 from .status import ERROR, STATUS, fmu_message
@@ -130,7 +131,7 @@ class PythonInstance:
         self.slave = self._call("instantiating it", lambda: cls(instance_name=name, resources=None))
         self._pushes = [(getattr(self.slave, f"set_{ACCESSOR[t].lower()}"), list(b.refs), b.values, _python(t))
                         for t, b in self.inputs.items()]
-        self._pulls = [(getattr(self.slave, f"get_{ACCESSOR[t].lower()}"), list(b.refs), b.values)
+        self._pulls = [(getattr(self.slave, f"get_{ACCESSOR[t].lower()}"), list(b.refs), b.values, t, b.names)
                        for t, b in self.outputs.items()]
 
     def _call(self, what: str, action: Callable[[], Any], time: float | None = None) -> Any:
@@ -175,8 +176,31 @@ class PythonInstance:
             self._call(setter.__name__, lambda: setter(refs, [convert(v) for v in values]))
 
     def pull_outputs(self) -> None:
-        for getter, refs, values in self._pulls:
-            values[:] = self._call(getter.__name__, lambda: getter(refs))
+        for getter, refs, values, kind, names in self._pulls:
+            got = self._call(getter.__name__, lambda: getter(refs))
+            try:
+                values[:] = got
+            except (TypeError, ValueError, OverflowError):  # not numbers, too many or too few, beyond a double
+                raise self._bad_outputs(getter.__name__, got, kind, names) from None
+            if kind == "String":
+                if not all(isinstance(value, str) for value in got):
+                    raise self._bad_outputs(getter.__name__, got, kind, names)
+            elif kind != "Real" and (max(got) > _INT_MAX or min(got) < _INT_MIN):  # ctypes would keep the low bits
+                raise self._bad_outputs(getter.__name__, got, kind, names)
+
+    def _bad_outputs(self, getter: str, got: Any, kind: str, names: list[str]) -> SimulationError:
+        """The first value of `got` that an output of type `kind` cannot hold, in one line."""
+        expected = _EXPECTED[kind]
+        try:
+            values = list(got)
+        except TypeError:
+            values = []
+        if len(values) != len(names):
+            return SimulationError(f"{self.name}: {getter} returned {cut(repr(got))} for {len(names)} outputs "
+                                   f"({', '.join(names)}): give one value each", self.name)
+        name, value = next((n, v) for n, v in zip(names, values) if not _holds(kind, v))
+        return SimulationError(f"{self.name}: {getter} returned {cut(repr(value))} for {name}, which is "
+                               f"{with_article(kind)} output: {expected}", self.name)
 
     def do_step(self, t: float, h: float) -> StepResult:
         """COMPLETE on success; TERMINATE when the slave declines the step (do_step returns False)
@@ -209,6 +233,23 @@ class PythonInstance:
                 self._call("terminate", terminate)
         except SimulationError:  # the run is over: its message was logged, as an FMU's terminate is ignored
             pass
+
+
+_INT_MIN, _INT_MAX = -2**31, 2**31 - 1  # an fmi2Integer is a C int
+_EXPECTED = {"Real": "give a float within the range of a double", "Integer": "give an int of 32 bits",
+             "Boolean": "give a bool", "Enumeration": "give an int of 32 bits", "String": "give a str"}
+
+
+def _holds(kind: str, value: Any) -> bool:
+    if kind == "String":
+        return isinstance(value, str)
+    if kind == "Real":
+        try:
+            float(value)
+        except (TypeError, ValueError, OverflowError):
+            return False
+        return not isinstance(value, str)
+    return isinstance(value, int) and _INT_MIN <= value <= _INT_MAX
 
 
 def _python(kind: str) -> Callable[[Any], Any]:

@@ -20,14 +20,14 @@ the signals at the instance's time.
 from __future__ import annotations
 
 import bisect
-import csv
 import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import SimulationError, WiringError
+from ..errors import SimulationError, UserError, WiringError, cut, missing_file, printable
+from ..readers import csv_rows
 from .description import FmuInfo, Variable
 from .buffers import make_buffers
 from .protocol import COMPLETE, StepResult
@@ -76,19 +76,26 @@ def _kind_of(value: Value) -> str:
 
 def _read_csv(source: Source, wiring: Path, where: str) -> tuple[Signals, dict[str, str], dict[str, str]]:
     path = source.csv
-    if not path.is_file():
-        raise WiringError(str(wiring), f"{where}.csv", f"no such file {path}")
-    with path.open(encoding="utf-8", newline="") as file:
-        rows = list(csv.reader(file))
+    problem = missing_file(path, "CSV")
+    if problem:
+        raise WiringError(str(wiring), f"{where}.csv", f"{cut(printable(path))}: {problem}")
+    try:
+        rows = csv_rows(path, "CSV")
+    except UserError as exc:
+        raise WiringError(str(wiring), f"{where}.csv", str(exc)) from None
     if not rows or len(rows[0]) < 2:
-        raise WiringError(str(path), "line 1", "a source needs a header: time, then one column per signal")
+        separated = next((s for s in ";\t|" if rows and s in rows[0][0]), None)
+        hint = f"its cells are separated by {separated!r}: write commas" if separated else ""
+        raise WiringError(str(path), "line 1", "a source needs a header: time, then one column per signal, "
+                          "separated by commas", hint)
     names, units = [], dict(source.units)
     for cell in rows[0][1:]:
         match = _HEADER.match(cell)
         if match is None:
-            raise WiringError(str(path), "line 1", f"cannot read the column name {cell!r}", "write name or name [unit]")
+            raise WiringError(str(path), "line 1", f"cannot read the column name {cut(repr(cell))}",
+                              "write name or name [unit]")
         if match[1] in names:
-            raise WiringError(str(path), "line 1", f"the column {match[1]!r} appears twice")
+            raise WiringError(str(path), "line 1", f"the column {cut(repr(match[1]))} appears twice")
         names.append(match[1])
         if match[2]:
             units.setdefault(match[1], match[2].strip())
@@ -117,7 +124,7 @@ def _number(cell: str, path: Path, line: int, column: str) -> float:
     except ValueError:
         value = math.nan
     if not math.isfinite(value):
-        raise WiringError(str(path), f"line {line}", f"{column}: {cell!r} is not a finite number")
+        raise WiringError(str(path), f"line {line}", f"{column}: {cut(repr(cell))} is not a finite number")
     return value
 
 
@@ -126,11 +133,11 @@ def _cell(cell: str, kind: str, path: Path, line: int, column: str) -> Value:
         text = cell.strip().lower()
         if text in _TRUE or text in _FALSE:
             return text in _TRUE
-        raise WiringError(str(path), f"line {line}", f"{column}: {cell!r} is not true/false, 1/0 or 1.0/0.0")
+        raise WiringError(str(path), f"line {line}", f"{column}: {cut(repr(cell))} is not true/false, 1/0 or 1.0/0.0")
     value = _number(cell, path, line, column)
     if kind == "Integer":
         if not value.is_integer():
-            raise WiringError(str(path), f"line {line}", f"{column}: {cell!r} is not an Integer")
+            raise WiringError(str(path), f"line {line}", f"{column}: {cut(repr(cell))} is not an Integer")
         return int(value)
     return value
 

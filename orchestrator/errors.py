@@ -75,9 +75,13 @@ def printable(path: Path) -> str:
     return str(path).replace("\0", "\\0")
 
 
+LINE_LIMIT = 2000  # characters of a message line: past that a huge value in it is cut
+
+
 def one_line(text: str) -> str:
-    """A message folded onto one line: an FMU's or an exception's text may span several."""
-    return " ".join(text.split())
+    """A message folded onto one line: an FMU's or an exception's text may span several, and
+    quote a value of megabytes (cut, saying how long the line was)."""
+    return cut(" ".join(text.split()), LINE_LIMIT)
 
 
 CUT = 200  # characters of a value a message quotes

@@ -284,6 +284,8 @@ def with_overrides(wiring: Wiring, stop: float | None = None, step: float | None
         _check_times(reader, experiment, " ".join(given))
     if real_time is not None:
         experiment = replace(experiment, real_time=_real_time(reader, "--real-time", real_time))
+    if real_time is not None or given:
+        _check_pace(reader, experiment, "--real-time" if real_time is not None else " ".join(given))
     components = dict(wiring.components)
     for setting in settings:
         target, sep, text = setting.partition("=")
@@ -406,6 +408,17 @@ def _check_times(reader: TableReader, e: Experiment, key: str) -> None:
                           "the time points would round", "start nearer 0 or take a longer step")
 
 
+MAX_PACED_WALL_TIME = 1e9  # s (32 years): a paced run planned longer is a mistyped factor
+
+
+def _check_pace(reader: TableReader, e: Experiment, key: str) -> None:
+    """A paced run must end within MAX_PACED_WALL_TIME of the wall clock (and sleep no longer)."""
+    if e.real_time is not None and (e.stop - e.start) / e.real_time > MAX_PACED_WALL_TIME:
+        raise reader.fail(key, f"real time x{e.real_time:g} would take {(e.stop - e.start) / e.real_time:.3g} s of "
+                          f"wall time for {e.stop - e.start:g} s simulated, more than {MAX_PACED_WALL_TIME:g} s",
+                          "give a factor nearer 1, which is real time")
+
+
 def _real_time(r: TableReader, key: str, value: Any) -> float | None:
     """true (real time), false (as fast as it goes) or a factor > 0."""
     if isinstance(value, bool):
@@ -463,6 +476,7 @@ def _experiment(r: TableReader, t: dict[str, Any]) -> Experiment:
     if e.call_timeout is not None and e.call_timeout <= 0:
         raise r.fail("experiment.call_timeout", f"must be > 0 s, got {e.call_timeout:g}", "leave it out for no limit")
     _check_times(r, e, "experiment")
+    _check_pace(r, e, "experiment.real_time")
     if e.order and e.algorithm is not MasterAlgorithm.GAUSS_SEIDEL:
         raise r.fail("experiment.order", "an explicit order only applies to algorithm = \"gauss-seidel\"")
     if e.exchange is ExchangeKind.DELAYED and e.algorithm is not MasterAlgorithm.JACOBI:

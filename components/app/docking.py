@@ -48,13 +48,20 @@ def draw_figures(csv: Path, system: System, out_dir: Path) -> list[Path]:
     """`output.figures = "docking"`: the figures of thesis section 5.7 for a finished run."""
     import pandas as pd
 
-    from ..mission.figures import draw_docking
+    from ..mission.figures import DOCKING_COLUMNS, draw_docking
 
     found = roles(system)
     if found is None:
         raise UserError(f"{system.wiring.source}: output.figures = \"docking\" needs {_requirement()}")
     plant, guidance = found
-    return draw_docking(pd.read_csv(csv), _guidance_parameters(system, guidance), out_dir, plant, guidance)
+    data = pd.read_csv(csv)
+    names = {"plant": plant, "guidance": guidance}
+    missing = [f"{names[role]}.{v}" for role, variables in DOCKING_COLUMNS.items() for v in variables
+               if f"{names[role]}.{v}" not in data.columns]
+    if missing:
+        raise UserError(f"{system.wiring.source}: output.figures = \"docking\" needs {', '.join(missing)} in the "
+                        "results; add them to output.log")
+    return draw_docking(data, _guidance_parameters(system, guidance), out_dir, plant, guidance)
 
 
 def upstream_column(before: float, name: str) -> str:

@@ -88,6 +88,10 @@ def arrival_of(data: pd.DataFrame, target: DockingGeometry | DockingPlan, plant:
                                   tuple(target.dock), tuple(target.axis), before)
 
 
+# the columns the docking figures read, by role (the guidance's phase, if logged, splits the errors)
+DOCKING_COLUMNS = {"plant": ("x", "y", "z", "psi", "theta", "u"), "guidance": ("psi_d", "theta_d", "u_d")}
+
+
 def draw_docking(data: pd.DataFrame, params: GuidanceParams, out_dir: Path, plant: str = "plant",
                  guidance: str = "guidance", title: str = "") -> list[Path]:
     """The path, attitude/speed-error and position-error figures of one run; returns the PNGs."""

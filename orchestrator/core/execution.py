@@ -48,7 +48,7 @@ from ..slaves.fmi2 import Instance
 from ..slaves.fmi3 import Instance3
 from ..slaves.isolation import IsolatedInstance
 from ..slaves.protocol import Slave, StartPhase, start_phase
-from ..slaves.python_component import PythonInstance, load_class
+from ..slaves.python_component import PythonInstance, load_class, timeout_applies
 from ..slaves.sources import SourceInstance, read_source
 from ..wiring import Wiring
 
@@ -287,7 +287,12 @@ def instantiate(system: System, say: Callable[[str], None], verbose: bool, isola
         if component.python_class:  # in process, whatever the isolation (python_component.py)
             cls = load_class(component.fmu, component.python_class)
             supervisor.note(name, "instantiating it")
-            slaves[name] = PythonInstance(name, system.infos[name], cls, on_log, ports.inputs, ports.outputs)
+            timeout = system.wiring.experiment.call_timeout
+            if timeout is not None and not timeout_applies():
+                say(f"warning: {name}: experiment.call_timeout does not apply to a Python component in a run "
+                    "outside the main thread (a campaign's); build it into an FMU and isolate it to limit its calls")
+            slaves[name] = PythonInstance(name, system.infos[name], cls, on_log, ports.inputs, ports.outputs,
+                                          call_timeout=timeout)
             supervisor.trace(slaves[name], "python")
             continue
         kind, pooled = _fmu_kind(system, name, isolate_all)

@@ -20,8 +20,10 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import inspect
+import signal
 import sys
 import tempfile
+import threading
 from pathlib import Path
 from types import ModuleType
 from typing import Any, Callable
@@ -117,10 +119,12 @@ class PythonInstance:
     its calls, with the values exchanged through the same buffers."""
 
     def __init__(self, name: str, info: FmuInfo, cls: type, on_log: Callable[[str, str, int, str], None],
-                 inputs: list[Variable], outputs: list[Variable]) -> None:
+                 inputs: list[Variable], outputs: list[Variable], call_timeout: float | None = None) -> None:
         self.name, self.info = name, info
         self.can_get_state = False  # the class's state methods are not driven in process (core/system.py)
         self.can_handle_variable_step = info.can_handle_variable_step
+        self._timeout = call_timeout if call_timeout is not None and timeout_applies() else None
+        self._timed_out = False
         self.failed_fatally = False
         self.feedthrough = False
         self._log = on_log
@@ -136,15 +140,31 @@ class PythonInstance:
 
     def _call(self, what: str, action: Callable[[], Any], time: float | None = None) -> Any:
         try:
-            result = action()
+            result = action() if self._timeout is None else self._timed(action)
         except Interrupted:  # a stop signal, the master's (orchestrator/core/stopping.py)
             raise
+        except _CallTimeout:
+            self._timed_out = True
+            when = f" at t={time:g} s" if time is not None else ""
+            raise SimulationError(f"{self.name}: {what}{when} did not return within {self._timeout:g} s "
+                                  "(experiment.call_timeout); it was interrupted", self.name, time) from None
         except BaseException as exc:  # the user's code, also sys.exit and KeyboardInterrupt: the run fails
             self._drain()
             when = f" at t={time:g} s" if time is not None else ""
             raise SimulationError(f"{self.name}: {what}{when} {_raised(exc)}", self.name, time) from None
         self._drain()
         return result
+
+    def _timed(self, action: Callable[[], Any]) -> Any:
+        """action() under a SIGALRM after call_timeout s, which raises _CallTimeout in the component's
+        code wherever it is (a Python loop or sleep; not inside a C extension's long call)."""
+        previous = signal.signal(signal.SIGALRM, _alarm)
+        signal.setitimer(signal.ITIMER_REAL, self._timeout)
+        try:
+            return action()
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, previous)
 
     def _drain(self) -> None:
         """Hand the messages the slave logged (pythonfmu's log_queue) to the master's logger."""
@@ -227,12 +247,27 @@ class PythonInstance:
         self.get_state()
 
     def close(self) -> None:
+        if self._timed_out:  # interrupted anywhere in its code: its state is unknown, and it may hang again
+            return
         terminate = getattr(self.slave, "terminate", None)
         try:
             if callable(terminate):
                 self._call("terminate", terminate)
         except SimulationError:  # the run is over: its message was logged, as an FMU's terminate is ignored
             pass
+
+
+class _CallTimeout(BaseException):
+    """A call of the component's ran past experiment.call_timeout."""
+
+
+def _alarm(signum: int, frame: Any) -> None:
+    raise _CallTimeout
+
+
+def timeout_applies() -> bool:
+    """Whether call_timeout can be applied in this process: a timer signal reaches the main thread only."""
+    return hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
 
 
 _INT_MIN, _INT_MAX = -2**31, 2**31 - 1  # an fmi2Integer is a C int

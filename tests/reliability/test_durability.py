@@ -104,16 +104,23 @@ class Faulty(CoreSlave):
             os._exit(0)
         if FAULT == "os._exit(5)":
             os._exit(5)
+        if FAULT == "endless loop":
+            while True:
+                pass
+        if FAULT == "sleep":
+            import time
+            time.sleep(1000)
 '''
 
 
-def python_system(tmp_path: Path, fmu: Path, fault: str) -> Path:
+def python_system(tmp_path: Path, fmu: Path, fault: str, experiment: str = "") -> Path:
     (tmp_path / "faulty.py").write_text(COMPONENT.format(fault=fault))
     return write_wiring(tmp_path / "w.toml", f"""
         connections = ["source.y -> faulty.u"]
         [experiment]
         stop = 3.0
         step = 0.5
+        {experiment}
         [components.source]
         fmu = "{fmu}"
         [components.faulty]
@@ -191,3 +198,31 @@ def test_the_results_note_cuts_a_half_written_row(tmp_path):
     assert results_note(csv) == f"; results up to t=0.5 s in {csv}"
     assert results_note(tmp_path / "none.csv") == ""
 
+
+
+@pytest.mark.parametrize("fault", ["endless loop", "sleep"])
+def test_call_timeout_interrupts_a_python_component_in_process(fault_fmu, tmp_path, fault):
+    out = tmp_path / "out"
+    wiring = python_system(tmp_path, fault_fmu, fault, "call_timeout = 0.5")
+    started = time.monotonic()
+    done = run_cli("run", str(wiring), "-o", str(out), "-q", "--no-plots", timeout=60)
+    assert time.monotonic() - started < 30
+    assert done.returncode == 1
+    assert done.stderr == ("auv-cosim: failed: faulty: do_step at t=1 s did not return within 0.5 s "
+                           f"(experiment.call_timeout); it was interrupted; results up to t=1 s in {out / 'results.csv'}\n")
+    assert [r[0] for r in complete_rows_of(out / "results.csv")] == [0.0, 0.5, 1.0]
+
+
+def test_call_timeout_outside_the_main_thread_is_a_warning(fault_fmu, tmp_path):
+    import threading
+
+    from auv_cosim.orchestrator import load_wiring, run
+
+    said: list[str] = []
+    wiring = load_wiring(python_system(tmp_path, fault_fmu, "none", "call_timeout = 0.5"))
+    worker = threading.Thread(target=lambda: said.append(run(wiring, tmp_path / "out", say=said.append).status))
+    worker.start()
+    worker.join(120)
+    assert said[-1] == "completed"
+    assert ("warning: faulty: experiment.call_timeout does not apply to a Python component in a run outside the main "
+            "thread (a campaign's); build it into an FMU and isolate it to limit its calls") in said

@@ -16,7 +16,8 @@ from collections.abc import Callable
 from operator import itemgetter
 from typing import Any
 
-from ..errors import SimulationError
+from . import stopping
+from ..errors import Interrupted, SimulationError
 from ..slaves.protocol import Slave
 from ..wiring import Experiment
 from .loops import LoopStatistics, Relaxation
@@ -98,12 +99,14 @@ class Exchange:
         before = self.connected_inputs()
         self.relaxation.restart()
         for passes in range(1, bound + 1):
+            if stopping.requested():  # a solve of many passes answers a stop signal between two of them
+                raise Interrupted(stopping.requested())
             self.pass_(sequence, push_all)
             after = self.connected_inputs()
             settled, largest, where = self.largest_change(before, after)
             if settled:
-                if self.loop_statistics is not None:
-                    self.loop_statistics.record(passes, largest)
+                if self.loop_statistics is not None:  # settled on NaN is no residual of 0
+                    self.loop_statistics.record(passes, largest if all(v == v for v in after) else math.nan)
                 return
             if self.torn:
                 relaxed = self.relaxation.next([before[i] for i in self.torn], [after[i] for i in self.torn])

@@ -62,10 +62,11 @@ class LoopStatistics:
         self.solves += 1
         self.passes += passes
         self.most_passes = max(self.most_passes, passes)
-        self.residual = max(self.residual, residual)
+        self.residual = math.nan if math.isnan(residual) or math.isnan(self.residual) else max(self.residual, residual)
 
     def __str__(self) -> str:
         mean = self.passes / self.solves if self.solves else 0.0
         what = f"algebraic loop {self.loop}" if self.loop else "iterative coupling"
         return (f"{what}: solved at {self.solves} points, {mean:.2f} passes on average, "
-                f"at most {self.most_passes}; largest residual left {self.residual:.3g}")
+                f"at most {self.most_passes}; largest residual left {self.residual:.3g}"
+                + (" (a loop value was NaN)" if math.isnan(self.residual) else ""))

@@ -31,6 +31,12 @@ STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SI
 GRACE = 2.0  # s a run has to reach its next step after a stop signal before it is ended where it is
 
 _folders: list[Path] = []  # temporary folders to remove when the process is ended where it is
+_requested = 0  # the stop signal the current run got and has not acted on yet
+
+
+def requested() -> int:
+    """The stop signal the run got (0: none), for work that runs long between two steps (a loop solve)."""
+    return _requested
 
 
 def describe(signum: int) -> str:
@@ -63,6 +69,8 @@ class StopSignals:
         self._on_stuck = on_stuck
 
     def __enter__(self) -> StopFlag:
+        global _requested
+        _requested = 0
         self.flag = StopFlag()
         self.previous: dict[int, Any] = {}
         self._ended = threading.Event()
@@ -83,7 +91,8 @@ class StopSignals:
     def _handle(self, signum: int, frame: Any) -> None:
         if self.flag.is_set():
             self._on_stuck(self.flag.signum)
-        self.flag.signum = signum
+        global _requested
+        self.flag.signum = _requested = signum
         self.flag.set()
         isolation.note_stop(signum)
         if isolation.waiting_on_worker():
@@ -99,6 +108,8 @@ class StopSignals:
                 self._on_stuck(self.flag.signum or stops[0])
 
     def __exit__(self, *exc: Any) -> None:
+        global _requested
+        _requested = 0
         self._ended.set()
         isolation.note_stop(0)
         for signum, previous in self.previous.items():

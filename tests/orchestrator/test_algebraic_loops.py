@@ -176,3 +176,28 @@ def test_iterative_coupling_needs_fmus_that_can_get_and_set_their_state(test_fmu
         prepare(load_wiring(write_wiring(tmp_path / "w.toml", text)))
     assert str(caught.value).endswith("experiment.coupling: iterative coupling repeats each step from a saved "
                                       "state, and g1 (CGain.fmu) cannot get and set its FMU state (use \"explicit\")")
+
+
+def test_a_stop_signal_ends_a_loop_solve_between_two_passes(test_fmus, tmp_path, monkeypatch):
+    """A solve of many passes answers a stop signal at once, as the run it belongs to: before, a
+    long solve ran on until the watchdog said that "an FMU call did not return"."""
+    import signal
+
+    from auv_cosim.orchestrator.core import stopping
+
+    passes = iter(range(1000))
+    monkeypatch.setattr(stopping, "requested", lambda: signal.SIGTERM if next(passes) >= 8 else 0)
+    result, data = simulate(tmp_path, loop_wiring(test_fmus["CGain"], 0.5, 0.8))
+    assert result.status == "interrupted" and result.signal == signal.SIGTERM
+    assert result.message.startswith("stopped by SIGTERM after t=")
+    assert data  # the rows of the points before
+
+
+def test_a_loop_settled_on_nan_leaves_no_residual_of_zero():
+    from auv_cosim.orchestrator.core.loops import LoopStatistics
+
+    statistics = LoopStatistics("a.y -> b.u -> b.y -> a.u -> a.y")
+    statistics.record(3, 1e-12)
+    statistics.record(2, float("nan"))
+    statistics.record(4, 1e-11)
+    assert str(statistics).endswith("at most 4; largest residual left nan (a loop value was NaN)")

@@ -1,4 +1,4 @@
-"""Cost of crash isolation and of the CSV flush policy: `python benchmarks/isolation.py [--out benchmarks/results.md]`.
+"""Cost of crash isolation and of durability: `python benchmarks/isolation.py [--out benchmarks/results.md]`.
 
 Measures, best of REPEATS, on this machine:
 
@@ -12,12 +12,8 @@ Measures, best of REPEATS, on this machine:
           (`run(..., isolate=True)`, as `auv-cosim run --isolate`): two C FMUs
           and the docking mission (300 s, three pythonfmu FMUs), wall and CPU
           time (master and workers), and the workers' start-up;
-  (2) the flush policy's cost: the CSV observer fed the docking mission's
-      6001 rows, written every 0.5 s of wall time (the policy), only at the
-      end, and after every row, against the mission's whole run;
-  (3) the rows an in-process crash loses: the C system, not isolated, in a
-      `auv-cosim run` subprocess whose FMU segfaults at a given step; the
-      completed points minus the CSV's rows.
+  (2), (3) the cost of durability on the docking mission and the rows an
+      in-process crash loses (benchmarks/durability.py).
 
 Run alone, it replaces section (g) of the results file.
 """
@@ -26,7 +22,6 @@ from __future__ import annotations
 
 import os
 import resource
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -39,7 +34,7 @@ from auv_cosim.orchestrator.slaves.fmi2 import Instance
 from auv_cosim.orchestrator.slaves.archive import extract_fmu
 from auv_cosim.orchestrator.slaves.description import read_fmu  # noqa: E402
 from auv_cosim.orchestrator.slaves.isolation import IsolatedInstance  # noqa: E402
-from auv_cosim.orchestrator.results.observers import CsvObserver  # noqa: E402
+from durability import tables as durability_tables  # noqa: E402  (benchmarks/durability.py)
 from state import section_main  # noqa: E402  (benchmarks/state.py, beside this script)
 from tests.support import FAULTS, build_c_fault, write_wiring  # noqa: E402
 
@@ -49,7 +44,6 @@ DOCKING = ROOT / "examples" / "docking.toml"
 FMUS = ROOT / "fmus"
 HEADING = "## (g) Crash isolation and CSV durability"
 C_STEPS = 20000
-CRASH_STEPS = (2000, 20000, 100000, 200000)
 
 
 def c_system(work: Path, fmu: Path, steps: int, fault: str = "", at: float = -1.0) -> Path:
@@ -138,52 +132,10 @@ def alone_rows(fmu: Path) -> list[tuple[str, float, float]]:
     return rows
 
 
-def flush_rows(work: Path) -> tuple[float, list[tuple[str, float]]]:
-    """The docking mission's whole-run time (s), and the CSV observer's time (s) for its rows under
-    each flush policy."""
-    wiring = with_overrides(load_wiring(DOCKING), stop=300.0)
-    _, mission, _ = best_run(wiring, work / "flush")
-    with (work / "flush" / "0" / "results.csv").open() as f:
-        columns = f.readline().strip().split(",")[1:]
-        data = [[float(v) for v in line.split(",")] for line in f]
-    rows = []
-    for label, seconds in (("at the end only", float("inf")), ("every 0.5 s (the policy)", 0.5),
-                           ("after every row", -1.0)):
-        best = float("inf")
-        for _ in range(3 * REPEATS):
-            observer = CsvObserver(work / "observer.csv", flush_seconds=seconds)
-            start = time.perf_counter()
-            observer.start(columns)
-            for row in data:
-                observer.observe(row[0], row[1:])
-            observer.finish()
-            best = min(best, time.perf_counter() - start)
-        rows.append((label, best))
-    return mission, rows
-
-
-def crash_rows(work: Path, fmu: Path) -> list[tuple[int, int, int, float]]:
-    """(steps completed before the crash, rows in the CSV, rows lost, wall time of the run in s)."""
-    rows = []
-    for steps in CRASH_STEPS:
-        wiring = c_system(work, fmu, 2 * steps, "segfault", at=steps * 0.1)
-        out = work / f"crash_{steps}"
-        done = subprocess.run([sys.executable, "-m", "auv_cosim.orchestrator", "run", str(wiring), "-o", str(out),
-                               "-q", "--no-plots"], capture_output=True, text=True)
-        assert done.returncode == -11, done.stderr
-        lines = (out / "results.csv").read_text().splitlines()
-        kept = len(lines) - 1
-        completed = steps + 1  # t = 0 ... steps*h; the step from there crashes
-        rows.append((steps, kept, completed - kept, lines[-1].count(",")))
-    return rows
-
-
 def section(work: Path) -> str:
     fmu = build_c_fault(work)
     alone = alone_rows(fmu)
     iso = isolation_rows(work, fmu)
-    mission, flush = flush_rows(work)
-    crash = crash_rows(work, fmu)
     lines = [HEADING, "",
              f"`python benchmarks/isolation.py`. Isolation: an FMU in a worker process (`isolate = true`, "
              "`--isolate`), one pipe round trip per step, values through a shared block. Load average while "
@@ -197,16 +149,7 @@ def section(work: Path) -> str:
               "| cost per FMU per step, CPU (us) | worker start-up, wall (s) |", "|---|---|---|---|---|---|---|---|"]
     lines += [f"| {label} | {n} | {steps} | {a:.1f} | {b:.1f} | {wall:.1f} | {cpu:.1f} | {start:.2f} |"
               for label, n, steps, a, b, wall, cpu, start in iso]
-    base = flush[0][1]
-    lines += ["", f"(2) CSV flush policy: the CSV observer fed the docking mission's rows (best of {3 * REPEATS}); "
-              f"the mission's whole run took {mission:.3f} s:", "",
-              "| flush | observer (s) | cost vs. at the end only, % of the mission's run |", "|---|---|---|"]
-    lines += [f"| {label} | {t:.4f} | {100 * (t - base) / mission:+.2f} % |" for label, t in flush]
-    lines += ["", "(3) In-process crash (two C FMUs, not isolated, the sink segfaults in the step after the last "
-              "completed point; the master dies with it):", "",
-              "| completed points | rows in the CSV | rows lost | last row complete |", "|---|---|---|---|"]
-    lines += [f"| {steps + 1} | {kept} | {lost} | {'-' if not kept else 'yes' if commas == 2 else 'NO'} |"
-              for steps, kept, lost, commas in crash]
+    lines += ["", *durability_tables(work)]
     return "\n".join(lines) + "\n"
 
 

@@ -11,13 +11,15 @@ Enumeration by its item's value or name; a String as its text.
 from __future__ import annotations
 
 import csv
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
 
-from ..errors import UserError
+from ..errors import UserError, cut, one_line, printable
+from ..readers import csv_rows, read_text
 from ..slaves.description import Variable
 
 OPTIONS_HINT = "lines like StartTime,0.0 / StopTime,10.0 / StepSize,0.1 / RelTol,1e-6"
@@ -41,13 +43,16 @@ class Table:
             try:
                 values.append(parse(text.strip(), variable))
             except ValueError:
-                raise UserError(f"{self.path}: row {row}, column {variable.name!r}: {text!r} is not "
+                raise UserError(f"{self.path}: row {row}, column {variable.name!r}: {cut(repr(text))} is not "
                                 f"{_EXPECTED[variable.type](variable)}") from None
         return np.array(values, dtype=object if variable.type == "String" else _DTYPE[variable.type])
 
 
 def _real(text: str, _: Variable) -> float:
-    return float(text)
+    value = float(text)
+    if not math.isfinite(value):  # NaN would pass any comparison, inf no band holds
+        raise ValueError
+    return value
 
 
 def _integer(text: str, _: Variable) -> int:
@@ -84,7 +89,7 @@ def _string(text: str, _: Variable) -> str:
 _PARSERS = {"Real": _real, "Integer": _integer, "Boolean": _boolean, "Enumeration": _enumeration, "String": _string}
 _DTYPE = {"Real": float, "Integer": np.int64, "Boolean": np.int64, "Enumeration": np.int64}
 _EXPECTED = {
-    "Real": lambda v: "a number",
+    "Real": lambda v: "a finite number",
     "Integer": lambda v: "an integer",
     "Boolean": lambda v: "a Boolean (true/false, 1/0 or 1.0/0.0)",
     "Enumeration": lambda v: ("an item of " + (v.declared_type or "the enumeration") + ": "
@@ -106,14 +111,8 @@ def read_table(path: Path, what: str, min_rows: int = 1) -> Table:
 
 
 def _rows(path: Path, what: str) -> list[list[str]]:
-    """The file's non-blank rows."""
-    if not path.is_file():
-        raise UserError(f"{path}: no such {what} file")
-    try:
-        with path.open(newline="") as f:
-            return [row for row in csv.reader(f) if row and any(cell.strip() for cell in row)]
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise UserError(f"{path}: not a Cross-Check CSV (header \"time\",names...; one row per time): {exc}") from None
+    """The file's non-blank rows (UTF-8, a byte order mark dropped; orchestrator/readers.py)."""
+    return [row for row in csv_rows(path, what) if row and any(cell.strip() for cell in row)]
 
 
 def _header(path: Path, rows: list[list[str]]) -> list[str]:
@@ -157,12 +156,15 @@ def read_options(path: Path | None, reference: Table) -> dict[str, float]:
     if path is None:
         t = reference.time
         return {"StartTime": float(t[0]), "StopTime": float(t[-1]), "StepSize": float(t[1] - t[0]), "RelTol": 1e-6}
-    if not path.is_file():
-        raise UserError(f"{path}: no such options file")
+    read_text(path, "options")  # the path and the text's encoding checked as every reader's are
     try:
-        return read_ref_opt_file(str(path))  # it checks the required keys and their ranges
+        options = read_ref_opt_file(str(path))  # it checks the required keys and their ranges
     except Exception as exc:
-        raise UserError(f"{path}: {exc} ({OPTIONS_HINT})") from None
+        raise UserError(f"{printable(path)}: {one_line(str(exc))} ({OPTIONS_HINT})") from None
+    for key in ("StartTime", "StopTime", "StepSize", "RelTol"):
+        if not math.isfinite(options[key]):
+            raise UserError(f"{printable(path)}: {key} is {options[key]}, not a finite number ({OPTIONS_HINT})")
+    return options
 
 
 def experiment_step(options: dict[str, float]) -> float:

@@ -84,7 +84,7 @@ def _read_csv(source: Source, wiring: Path, where: str) -> tuple[Signals, dict[s
     except UserError as exc:
         raise WiringError(str(wiring), f"{where}.csv", str(exc)) from None
     if not rows or len(rows[0]) < 2:
-        separated = next((s for s in ";\t|" if rows and s in rows[0][0]), None)
+        separated = next((s for s in ";\t|" if rows and rows[0] and s in rows[0][0]), None)
         hint = f"its cells are separated by {separated!r}: write commas" if separated else ""
         raise WiringError(str(path), "line 1", "a source needs a header: time, then one column per signal, "
                           "separated by commas", hint)

@@ -21,13 +21,14 @@ input held; at a time given twice, the later row holds from that time on.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import SimulationError, UserError
+from ..errors import SimulationError, UserError, printable
 from ..slaves.description import FmuInfo, Variable, read_fmu
 from ..slaves.fmi2 import Instance
 from ..slaves.archive import extract_fmu
@@ -229,6 +230,7 @@ def validate(fmu: Path, inputs_csv: Path | None, reference_csv: Path, options: P
     inputs = read_table(inputs_csv, "input") if inputs_csv is not None else None
     reference = read_table(reference_csv, "reference", min_rows=2)
     opts = read_options(options, reference)
+    check_grid(opts, reference, options)
     _check_tables(info, fmu, inputs, reference)
     opts = {**opts, "StepSize": experiment_step(opts)}  # the step that runs, for a StepSize of 0 too
     known, names = info.variables, reference.names
@@ -248,6 +250,31 @@ def validate(fmu: Path, inputs_csv: Path | None, reference_csv: Path, options: P
     if failing and plot_dir is not None:
         report.plots = _plot_failures(failing, plot_dir, fmu.stem)
     return report
+
+
+STEPS_PER_ROW, MIN_STEPS = 100, 100_000  # validate's work: steps at most per row of the reference, or this many
+
+
+def check_grid(options: dict[str, float], reference: Table, options_path: Path | None) -> None:
+    """The experiment of the .opt file (or of the reference's grid) is one to run: it ends after it
+    starts, its steps do not round away, and they are at most STEPS_PER_ROW per reference row (or
+    MIN_STEPS), so a mistyped step cannot start work without end."""
+    where = printable(options_path) if options_path is not None else f"{printable(reference.path)} (its time grid)"
+    start, stop = options["StartTime"], options["StopTime"]
+    if not stop > start:
+        raise UserError(f"{where}: StopTime ({stop:g} s) must be after StartTime ({start:g} s)")
+    if options["StepSize"] < 0:
+        raise UserError(f"{where}: StepSize must be >= 0 (0 lets the master choose), got {options['StepSize']:g}")
+    step = experiment_step(options)
+    span = max(abs(start), abs(stop))
+    if step < math.ulp(span) * 2**20:
+        raise UserError(f"{where}: a step of {step:g} s is too small for times of {span:g} s: the time points "
+                        "would round; take a longer StepSize")
+    steps, bound = (stop - start) / step, max(MIN_STEPS, STEPS_PER_ROW * len(reference.time))
+    if steps > bound:
+        raise UserError(f"{where}: {start:g} s to {stop:g} s in steps of {step:g} s is {steps:.3g} steps, more than "
+                        f"{bound:,} ({STEPS_PER_ROW} per row of the reference, or {MIN_STEPS:,}); take a longer "
+                        "StepSize")
 
 
 def _check_tables(info: FmuInfo, fmu: Path, inputs: Table | None, reference: Table) -> None:

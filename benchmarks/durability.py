@@ -12,7 +12,10 @@ Measures on this machine:
           by its own os.write (as it writes them), against the same text
           written by one write at the end (the least a CSV can cost), best of
           3 * REPEATS;
-      both as a share of the supervised run's wall time;
+      (c) the supervisor's notes alone: an instance whose calls do nothing,
+          stepped with its calls noted and not (best of 30 batches), times
+          the mission's FMUs and steps (less noisy than (a) on a loaded machine);
+      all as a share of the supervised run's wall time;
   (3) the rows an in-process crash loses: two C FMUs, not isolated, in an
       `auv-cosim run` process whose sink segfaults, aborts or exits in the step
       after the last completed point: the completed points minus the CSV's rows.
@@ -58,6 +61,44 @@ def whole_runs(work: Path) -> tuple[float, float]:
             best[supervised] = min(best[supervised], time.perf_counter() - start)
             assert done.returncode == 0, done.stderr
     return best[True], best[False]
+
+
+class _Instance:
+    """An instance whose calls do nothing: what is left of a step is the notes' own cost."""
+
+    name = "controller"
+
+    def setup(self, start: float, stop: float) -> None: ...
+    def push_inputs(self) -> None: ...
+    def do_step(self, t: float, h: float) -> int:
+        return 0
+    def pull_outputs(self) -> None: ...
+
+
+def notes_per_step() -> float:
+    """The supervisor's notes per FMU per step (us): set inputs, doStep and get outputs, noted and not,
+    best of 30 batches of 10,000 steps."""
+    import mmap
+
+    from auv_cosim.orchestrator import supervisor
+
+    plain, noted = _Instance(), _Instance()
+    supervisor._page = mmap.mmap(-1, 1 << 20)
+    try:
+        supervisor.trace(noted, "fmi2")
+    finally:
+        supervisor._page = None
+    best = {}
+    for inst in (plain, noted):
+        best[inst] = float("inf")
+        for _ in range(30):
+            start = time.perf_counter()
+            for k in range(10_000):
+                inst.push_inputs()
+                inst.do_step(0.05 * k, 0.05)
+                inst.pull_outputs()
+            best[inst] = min(best[inst], (time.perf_counter() - start) / 10_000)
+    return 1e6 * (best[noted] - best[plain])
 
 
 def observer_costs(csv: Path, work: Path) -> tuple[float, float, int]:
@@ -112,6 +153,7 @@ def crash_rows(work: Path, fmu: Path) -> list[tuple[str, int, int, int, int, str
 
 def tables(work: Path) -> list[str]:
     supervised, alone = whole_runs(work)
+    notes = notes_per_step()
     per_row, at_end, n = observer_costs(work / "dock_True" / "results.csv", work)
     crash = crash_rows(work, build_c_fault(work))
     lines = [f"(2) Durability's cost on the docking mission (300 s, {n} rows; load average "
@@ -119,6 +161,8 @@ def tables(work: Path) -> list[str]:
              "| what | time (s) | cost, % of the supervised run |", "|---|---|---|",
              f"| whole run, supervised (best of {REPEATS}) | {supervised:.3f} | |",
              f"| whole run, one process (AUVCOSIM_SUPERVISE=0) | {alone:.3f} | {100 * (supervised - alone) / supervised:+.2f} % |",
+             f"| the supervisor's notes: {notes:.2f} us per FMU per step x 3 FMUs x {n - 1} steps | "
+             f"{3 * (n - 1) * notes * 1e-6:.4f} | {100 * 3 * (n - 1) * notes * 1e-6 / supervised:+.2f} % |",
              f"| CSV observer, one os.write per row (best of {3 * REPEATS}) | {per_row:.4f} | |",
              f"| the same text, one write at the end | {at_end:.4f} | {100 * (per_row - at_end) / supervised:+.2f} % |",
              "", "(3) In-process crash (two C FMUs, not isolated, the sink fails in the step after the last completed "

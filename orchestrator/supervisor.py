@@ -32,15 +32,18 @@ from typing import Any
 from .errors import printable
 from .exits import EXIT_FAILED
 
-_SIZE = 1 << 16
-_TIME = struct.Struct("<d")  # at 0: the simulated time of the current call
-_STATE = struct.Struct("<Bxxxi")  # at 8: 1 once a time was noted, 2 once finished; the exit status
-_LABEL = 16  # at 16: length (2 bytes), then "component\0call"
-_LABEL_MAX = 1024
-_RESULTS = 2048  # at 2048: length (2 bytes), then the results file's path
+# The shared page: an anonymous shared mapping, pages given only as they are touched. As doubles, [0]
+# is the simulated time of the current call; as ints, [2] is 1 once a time was noted and 2 once the
+# child finished, [3] its exit status, [4] the code of the current call, whose text ("component\0call")
+# is at _LABELS + code * _SLOT. Item assignment through a memoryview costs a tenth of a slice's.
+_SIZE = 1 << 20
+_STATE, _STATUS, _CODE = 2, 3, 4
+_RESULTS = 8192  # length (2 bytes), then the results file's path
+_LABELS, _SLOT = 16384, 256
 _STOP_SIGNALS = tuple(getattr(signal, s) for s in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, s))
 
 _page: mmap.mmap | None = None  # the shared page, in the child of a supervised command only
+_codes: dict[str, int] = {}  # the child's call labels, by text
 
 
 def enabled() -> bool:
@@ -57,6 +60,7 @@ def supervised(task: Callable[[], int]) -> int:
     pid = os.fork()
     if pid == 0:
         _page = page
+        _codes.clear()
         os.setpgid(0, 0)
         _die_with_parent()
         signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
@@ -78,8 +82,7 @@ def supervised(task: Callable[[], int]) -> int:
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
-    state, status = _STATE.unpack_from(page, 8)
-    if state == 2 and os.WIFEXITED(code):
+    if _ints(page)[_STATE] == 2 and os.WIFEXITED(code):
         return os.WEXITSTATUS(code)
     print(f"auv-cosim: failed: {_death(page, code)}", file=sys.stderr, flush=True)
     return EXIT_FAILED
@@ -110,9 +113,9 @@ def _death(page: mmap.mmap, code: int) -> str:
         how = f"killed by {signal.Signals(signum).name} ({signal.strsignal(signum)})"
     else:
         how = f"exited with status {os.WEXITSTATUS(code)}"
-    label = _text(page, _LABEL)
-    state, _ = _STATE.unpack_from(page, 8)
-    at = f" at t={_TIME.unpack_from(page, 0)[0]:g} s" if state == 1 else ""
+    ints = _ints(page)
+    label = _text(page, _LABELS + ints[_CODE] * _SLOT) if ints[_CODE] else ""
+    at = f" at t={memoryview(page).cast('d')[0]:g} s" if ints[_STATE] == 1 else ""
     if label:
         component, _, call = label.partition("\0")
         where = f"{component}: the run's process died in {call}{at}: {how}"
@@ -120,6 +123,10 @@ def _death(page: mmap.mmap, code: int) -> str:
         where = f"the run's process died{at}: {how}"
     results = _text(page, _RESULTS)
     return where + (results_note(Path(results), repair=True) if results else "")
+
+
+def _ints(page: mmap.mmap) -> memoryview:
+    return memoryview(page).cast("i")
 
 
 def _text(page: mmap.mmap, offset: int) -> str:
@@ -166,21 +173,35 @@ def note(component: str, call: str, t: float | None = None) -> None:
     """The call the run is about to make into a component (and its time, if it has one)."""
     if _page is None:
         return
-    _put(_LABEL, f"{component}\0{call}", _LABEL_MAX)
+    ints = _ints(_page)
+    ints[_CODE] = _code(component, call)
     if t is not None:
-        _TIME.pack_into(_page, 0, t)
-        _page[8] = 1
+        memoryview(_page).cast("d")[0] = t
+        ints[_STATE] = 1
+
+
+def _code(component: str, call: str) -> int:
+    """The code of a call's label, written into the page the first time (0, no label, once it is full)."""
+    text = f"{component}\0{call}"
+    if text not in _codes:
+        code = len(_codes) + 1
+        if _LABELS + (code + 1) * _SLOT > _SIZE:
+            return 0
+        _put(_LABELS + code * _SLOT, text, _SLOT - 2)
+        _codes[text] = code
+    return _codes[text]
 
 
 def note_results(csv: Path) -> None:
     if _page is not None:
-        _put(_RESULTS, str(csv), _SIZE - _RESULTS - 2)
+        _put(_RESULTS, str(csv), _LABELS - _RESULTS - 2)
 
 
 def finished(status: int) -> None:
     """The child ends by itself with this status (also a stuck run's end, orchestrator/core/stopping.py)."""
     if _page is not None:
-        _STATE.pack_into(_page, 8, 2, status)
+        ints = _ints(_page)
+        ints[_STATUS], ints[_STATE] = status, 2
 
 
 # one call name per method of an instance (fmi2.Instance, fmi3.Instance3, python_component.PythonInstance)
@@ -204,39 +225,30 @@ def trace(instance: Any, kind: str) -> None:
     wrap its methods (`kind`: fmi2, fmi3 or python). Nothing while unsupervised."""
     if _page is None:
         return
-    page, name, pack = _page, instance.name, _TIME.pack_into
+    ints, times, name = _ints(_page), memoryview(_page).cast("d"), instance.name
     for method, call in _CALLS[kind].items():
         if callable(getattr(instance, method, None)):
-            setattr(instance, method, _noting(page, _label(name, call), getattr(instance, method)))
-    setup, step = instance.setup, instance.do_step
-    label = _label(name, _STEP[kind])
-    end = _LABEL + len(label)
+            setattr(instance, method, _noting(ints, _code(name, call), getattr(instance, method)))
+    setup, step, code = instance.setup, instance.do_step, _code(name, _STEP[kind])
 
     def timed_setup(start: float, stop: float) -> None:
-        pack(page, 0, start)
-        page[8] = 1
+        times[0] = start
+        ints[_STATE] = 1
         setup(start, stop)
 
     def do_step(t: float, h: float) -> int:
-        page[_LABEL:end] = label
-        pack(page, 0, t)
+        ints[_CODE] = code
+        times[0] = t
         status = step(t, h)
-        pack(page, 0, t + h)  # the calls up to the next step are made at its end
+        times[0] = t + h  # the calls up to the next step are made at its end
         return status
 
     instance.setup, instance.do_step = timed_setup, do_step
 
 
-def _label(component: str, call: str) -> bytes:
-    data = f"{component}\0{call}".encode("utf-8", "replace")[:_LABEL_MAX]
-    return struct.pack("<H", len(data)) + data
-
-
-def _noting(page: mmap.mmap, label: bytes, method: Callable[..., Any]) -> Callable[..., Any]:
-    end = _LABEL + len(label)
-
+def _noting(ints: memoryview, code: int, method: Callable[..., Any]) -> Callable[..., Any]:
     def call(*args: Any) -> Any:
-        page[_LABEL:end] = label
+        ints[_CODE] = code
         return method(*args)
 
     return call

@@ -149,3 +149,40 @@ def test_a_huge_value_is_cut_in_the_message():
 
     line = one_line("components.c.parameters.s: " + "x" * 20_000_000 + " is not valid")
     assert len(line) < 2100 and line.endswith("... (20,000,040 characters)")
+
+
+@pytest.mark.parametrize("reference, options, message", [
+    ("time,y\n1,0\n1,1\n", None, "{ref} (its time grid): StopTime (1 s) must be after StartTime (1 s)"),
+    ("time,y\n0,0\n0.5,nan\n1,1\n", None, "{ref}: row 3, column 'y': 'nan' is not a finite number"),
+    ("time,y\n0,0\n0.5,0.5\n1,1\n", "StartTime, 0\nStopTime, nan\nStepSize, 0.1\nRelTol, 1e-6\n",
+     "{opt}: StopTime is nan, not a finite number (lines like StartTime,0.0 / StopTime,10.0 / StepSize,0.1 / "
+     "RelTol,1e-6)"),
+    ("time,y\n0,0\n0.5,0.5\n1,1\n", "StartTime, 0\nStopTime, 1\nStepSize, 1e-300\nRelTol, 1e-6\n",
+     "{opt}: a step of 1e-300 s is too small for times of 1 s: the time points would round; take a longer StepSize"),
+    ("time,y\n0,0\n0.5,0.5\n1,1\n", "StartTime, 0\nStopTime, 1\nStepSize, 1e-6\nRelTol, 1e-6\n",
+     "{opt}: 0 s to 1 s in steps of 1e-06 s is 1e+06 steps, more than 100,000 (100 per row of the reference, or "
+     "100,000); take a longer StepSize"),
+    ("time,y\n0,0\n1e-12,0\n1,1\n", None, "{ref} (its time grid): a step of 1e-12 s is too small for times of 1 s: "
+                                          "the time points would round; take a longer StepSize"),
+    ("time,y\n0,0\n0.5,\xe9\n", None, "{ref}: line 3: not UTF-8 text (byte 0xe9); save the reference file as UTF-8"),
+])
+def test_a_reference_or_options_file_validate_cannot_run_is_one_line(fault_fmu, tmp_path, reference, options,
+                                                                     message):
+    ref, opt = tmp_path / "CFault_ref.csv", tmp_path / "CFault_ref.opt"
+    ref.write_bytes(reference.encode("latin-1"))
+    args = ["validate", str(fault_fmu), "--reference", str(ref), "-o", str(tmp_path / "out")]
+    if options is not None:
+        opt.write_text(options)
+        args += ["--opt", str(opt)]
+    done = run_cli(*args, timeout=60)
+    assert done.returncode == 2
+    assert done.stderr == f"auv-cosim: error: {message.format(ref=ref, opt=opt)}\n"
+
+
+def test_a_reference_with_a_byte_order_mark_is_read(fault_fmu, tmp_path):
+    """Spreadsheets save UTF-8 with one; it was "the first column must be \"time\""."""
+    ref = tmp_path / "CFault_ref.csv"
+    ref.write_bytes(b"\xef\xbb\xbftime,y\n0,0\n0.5,0.5\n1,1\n")
+    done = run_cli("validate", str(fault_fmu), "--reference", str(ref), "-o", str(tmp_path / "out"))
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[-1].startswith("PASS: 1 of 1 signals")

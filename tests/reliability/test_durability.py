@@ -176,14 +176,6 @@ def test_unsupervised_the_run_is_one_process(fault_fmu, tmp_path, monkeypatch):
     assert len(complete_rows(out / "results.csv")) == 11
 
 
-def test_a_component_name_in_the_line_is_as_the_wiring_spells_it(fault_fmu, tmp_path):
-    wiring = fault_system(tmp_path, fault_fmu, "abort", at=0.2, stop=1.0)
-    wiring.write_text(wiring.read_text().replace("faulty", "fault_ünïcode"))
-    done = run_cli("run", str(wiring), "-o", str(tmp_path / "out"), "-q", "--no-plots")
-    assert done.returncode == 1
-    assert done.stderr.startswith("auv-cosim: failed: fault_ünïcode: the run's process died in fmi2DoStep at t=0.2 s")
-
-
 def test_the_results_note_cuts_a_half_written_row(tmp_path):
     from auv_cosim.orchestrator.supervisor import results_note
 

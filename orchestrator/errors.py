@@ -60,6 +60,8 @@ def did_you_mean(name: str, choices: Iterable[str]) -> str:
 def missing_file(path: Path, what: str) -> str:
     """Why path names no readable file ("no such wiring file", "is a folder", "File name too long",
     a NUL character), or "" if it does; never raises, whatever the path holds."""
+    if "\0" in str(path):  # no operating system takes it in a path (is_file only says False)
+        return "the path contains a NUL character"
     try:
         if path.is_file():
             return ""

@@ -19,6 +19,8 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
+from ..errors import UserError, printable
+from ..readers import json_document
 from ..slaves.description import FmuInfo, Variable
 from ..core.system import System
 
@@ -81,7 +83,12 @@ def write_metadata(csv: Path, system: System) -> Path:
 def read_metadata(csv: Path) -> dict[str, Any] | None:
     """The sidecar of a results CSV, if there is one."""
     path = sidecar(csv)
-    return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
+    if not path.is_file():
+        return None
+    document = json_document(path, "metadata")
+    if not isinstance(document, dict):
+        raise UserError(f"{printable(path)}: not a results.meta.json (a JSON object); run the system again")
+    return document
 
 
 def sidecar(csv: Path) -> Path:

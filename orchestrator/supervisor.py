@@ -206,14 +206,17 @@ def finished(status: int) -> None:
 
 # one call name per method of an instance (fmi2.Instance, fmi3.Instance3, python_component.PythonInstance)
 _CALLS = {
-    "fmi2": {"set_start": "fmi2Set* (start values)", "setup": "fmi2SetupExperiment/fmi2EnterInitializationMode",
+    "fmi2": {"set_start": "fmi2Set* (start values)", "setup": "fmi2SetupExperiment",
+             "enter_initialization": "fmi2EnterInitializationMode",
              "exit_initialization": "fmi2ExitInitializationMode", "push_inputs": "fmi2Set* (inputs)",
              "pull_outputs": "fmi2Get* (outputs)", "get_state": "fmi2GetFMUstate", "set_state": "fmi2SetFMUstate",
              "free_state": "fmi2FreeFMUstate", "close": "fmi2Terminate/fmi2FreeInstance"},
-    "fmi3": {"set_start": "fmi3Set* (start values)", "setup": "fmi3EnterInitializationMode",
+    "fmi3": {"set_start": "fmi3Set* (start values)", "enter_initialization": "fmi3EnterInitializationMode",
              "exit_initialization": "fmi3ExitInitializationMode", "push_inputs": "fmi3Set* (inputs)",
-             "pull_outputs": "fmi3Get* (outputs)", "close": "fmi3Terminate/fmi3FreeInstance"},
-    "python": {"set_start": "set_<type> (start values)", "setup": "setup_experiment/enter_initialization_mode",
+             "pull_outputs": "fmi3Get* (outputs)", "get_state": "fmi3GetFMUState", "set_state": "fmi3SetFMUState",
+             "free_state": "fmi3FreeFMUState", "close": "fmi3Terminate/fmi3FreeInstance"},
+    "python": {"set_start": "set_<type> (start values)", "setup": "setup_experiment",
+               "enter_initialization": "enter_initialization_mode",
                "exit_initialization": "exit_initialization_mode", "push_inputs": "set_<type> (inputs)",
                "pull_outputs": "get_<type> (outputs)", "close": "terminate"},
 }
@@ -236,7 +239,7 @@ def trace(instance: Any, kind: str) -> None:
         ints[_STATE] = 1
         setup(start, stop)
 
-    def do_step(t: float, h: float) -> int:
+    def do_step(t: float, h: float) -> Any:  # a StepResult
         ints[_CODE] = code
         times[0] = t
         status = step(t, h)

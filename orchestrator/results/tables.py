@@ -131,7 +131,7 @@ def _time(path: Path, body: list[list[str]], min_rows: int) -> np.ndarray:
         time = np.array([float(row[0]) for row in body])
     except ValueError as exc:
         raise UserError(f"{path}: a time that is not a number: {exc}") from None
-    if len(time) < min_rows or np.any(np.diff(time) < 0) or not np.all(np.isfinite(time)):
+    if len(time) < min_rows or not np.all(np.isfinite(time)) or np.any(np.diff(time) < 0):
         rows_needed = "at least one row" if min_rows == 1 else f"at least {min_rows} rows"
         raise UserError(f"{path}: needs {rows_needed} with finite, non-decreasing time")
     return time

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -89,7 +90,7 @@ def _simulate(args: argparse.Namespace, wiring: Wiring) -> int:
                 print(f"plot:    {figure}")
         return EXIT_OK
     partial = (f"; results up to t={result.written_until:g} s in {result.csv}" if result.written_until is not None
-               else f"; no row was written to {result.csv}")
+               else f"; no row was written to {result.csv}" if os.path.lexists(result.csv) else "")
     what = result.message if result.status == "interrupted" else f"{result.status}: {result.message}"
     print(f"auv-cosim: {one_line(what)}{partial}", file=sys.stderr)
     return 128 + result.signal if result.status == "interrupted" else EXIT_FAILED

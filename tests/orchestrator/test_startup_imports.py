@@ -19,7 +19,9 @@ from auv_cosim.components.plant.linear import heading_model
 from tests.support import ROOT
 
 _PROBE = """
+import os
 import sys
+os.environ["AUVCOSIM_SUPERVISE"] = "0"  # the run in this process, whose modules are probed (supervisor.py)
 from auv_cosim.orchestrator.commands.cli import _main
 status = _main(sys.argv[1:])
 heavy = ("scipy", "scipy.signal", "scipy.linalg", "matplotlib", "pandas", "auv_cosim.orchestrator.ssp.reader",

@@ -109,7 +109,7 @@ def test_a_python_output_its_type_cannot_hold_fails_the_run_in_one_line(tmp_path
     done = run_cli("run", str(wiring), "-o", str(out), "-q", "--no-plots")
     assert done.returncode == 1
     assert done.stderr.startswith(f"auv-cosim: failed: bad: {said}")
-    assert done.stderr.endswith(f"; no row was written to {out / 'results.csv'}\n")
+    assert "results" not in done.stderr  # it failed in initialization, before the CSV: no claim of rows
     assert len(done.stderr.splitlines()) == 1 and len(done.stderr) < 2100  # 10**400 is cut
 
 

@@ -41,7 +41,8 @@ def test_a_full_disk_fails_the_run_with_one_line(gain, tmp_path):
     (out / "results.csv").symlink_to("/dev/full")  # every write: ENOSPC
     done = run_cli("run", str(one_component(tmp_path / "w.toml", str(gain))), "-o", str(out), "-q", "--no-plots")
     assert done.returncode == 1
-    assert error_line(done) == f"auv-cosim: failed: cannot write {out / 'results.csv'}: No space left on device"
+    csv = out / "results.csv"
+    assert error_line(done) == f"auv-cosim: failed: cannot write {csv}: No space left on device; no row was written to {csv}"
 
 
 def test_a_disk_that_fills_up_mid_run_leaves_a_csv_of_whole_rows(gain, tmp_path):

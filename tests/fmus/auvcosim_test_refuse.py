@@ -1,5 +1,6 @@
-"""Test FMU whose fmi2SetupExperiment raises a Python exception with a message over two lines when
-its parameter refuse is set: pythonfmu reports that as a fatal error with its own prefix; y = t."""
+"""Test FMU whose fmi2ExitInitializationMode raises a Python exception with a message over two lines
+when its parameter refuse is set (a parameter is set in initialization mode, so it is known only
+there): pythonfmu reports that as a fatal error with its own prefix; y = t."""
 
 from pythonfmu import DefaultExperiment
 
@@ -8,17 +9,17 @@ from auv_cosim.components.fmi.slave import CoreSlave
 
 
 class TestRefuse(CoreSlave):
-    description = "y = t; refuses the experiment if refuse > 0"
+    description = "y = t; refuses to leave initialization if refuse > 0"
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=1.0, step_size=0.1)
     ports = (
         output_port("y", "s"),
-        parameter("refuse", 0.0, "1", "if > 0, fmi2SetupExperiment raises ValueError"),
+        parameter("refuse", 0.0, "1", "if > 0, fmi2ExitInitializationMode raises ValueError"),
     )
 
-    def setup_experiment(self, start_time: float, stop_time: float | None, tolerance: float | None) -> None:
+    def exit_initialization_mode(self) -> None:
         if self.refuse > 0:
-            raise ValueError(f"experiment from {start_time:g} s refused:\nrefuse = {self.refuse:g}")
-        super().setup_experiment(start_time, stop_time, tolerance)
+            raise ValueError(f"initialization refused:\nrefuse = {self.refuse:g}")
+        super().exit_initialization_mode()
 
     def create_core(self) -> None:
         return None

@@ -31,8 +31,8 @@ def test_a_python_exception_inside_our_fmu_shows_its_type_and_text(fmus, tmp_pat
     wiring = one_component(tmp_path / "w.toml", fmus["refuse"], "parameters = { refuse = 3.0 }")
     done = run_cli("run", str(wiring), "-o", str(tmp_path / "out"), "-q")
     assert done.returncode == 1
-    assert error_line(done) == ("auv-cosim: failed: c: fmi2SetupExperiment returned fatal -- FMU says: ValueError: "
-                                "experiment from 0 s refused: refuse = 3")
+    assert error_line(done) == ("auv-cosim: failed: c: fmi2ExitInitializationMode returned fatal -- FMU says: "
+                                "ValueError: initialization refused: refuse = 3")
 
 
 def test_argument_errors_are_one_line_and_help_still_shows_the_usage(fmus, tmp_path):

@@ -22,8 +22,9 @@ and the switching term
 * sdre_hosmc_3_44b: the SDRE u_eq (3.56) with eq. (3.44b) on the chapter-3
   surface h of (3.31): SDRE-HOSMC as literally as section 3.6 allows;
 
-and smc_5_9 replaces u_eq + u_sw by the printed fin law of eq. (5.9), heading
-and pitch only, k_sigma = the fin limit.
+and smc_5_9 is the SMC on the reference psi_c (theta_c) of eq. (5.9), k_sigma = Phi_5_9, heading
+and pitch only; smc_5_9_fin replaces u_eq + u_sw by eq. (5.9) read as a fin law, k_sigma = the fin
+limit (components/controller/thesis_laws.py).
 
 sigma = h^T x_tilde (eq. 3.5). If the Riccati solution fails, the loop uses
 its last good SDRE gain, else the pole-placement design, and counts the
@@ -128,6 +129,12 @@ class SlidingLoop:
         return c
 
     def _command(self, x: ControllerInputs, h_step: float) -> LoopCommand:
+        g = self.gains
+        if self.law == "smc_5_9":
+            # eq. (5.9) as the heading or pitch command of the chapter-3 SMC below
+            x = (x._replace(psi_d=heading_5_9(x.psi, x.psi_d, x.theta, x.u, g.k_5_9, g.Phi_5_9, g.Phi_5_9))
+                 if self.subsystem.name == "heading"
+                 else x._replace(theta_d=pitch_5_9(x.theta, x.theta_d, x.u, g.k_5_9, g.Phi_5_9, g.Phi_5_9)))
         x_tilde, x_d, x_d_dot = self.subsystem.reference(x)
         solution = None
         if self._sdre:
@@ -148,7 +155,6 @@ class SlidingLoop:
         u_eq = -sum(map(mul, K, x_tilde)) - hc / hB
         sigma = sum(map(mul, h, x_tilde))
         s = sigma / hB
-        g = self.gains
         limit = self.limit
         v_next = self.v
         if self._twisting:
@@ -162,7 +168,7 @@ class SlidingLoop:
             # backward difference over the last step; none before the first step, where (3.44b) is (3.44a)
             sigma_dot = 0.0 if self.sigma_last is None else (sigma - self.sigma_last) / self.h
             u_unsat = u_eq + switching_3_44b(sigma, sigma_dot, limit)
-        elif self.law == "smc_5_9":
+        elif self.law == "smc_5_9_fin":
             u_unsat = (heading_5_9(x.psi, x.psi_d, x.theta, x.u, g.k_5_9, limit, g.Phi_5_9)
                        if self.subsystem.name == "heading"
                        else pitch_5_9(x.theta, x.theta_d, x.u, g.k_5_9, limit, g.Phi_5_9))

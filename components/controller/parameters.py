@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 from ..plant.coefficients import NPS_AUV_II, Coefficients
 
-LAWS = ("smc", "hosmc", "sdre", "sdre_hosmc", "hosmc_3_44b", "sdre_hosmc_3_44b", "smc_5_9")
+LAWS = ("smc", "hosmc", "sdre", "sdre_hosmc", "hosmc_3_44b", "sdre_hosmc_3_44b", "smc_5_9", "smc_5_9_fin")
 SWITCHING = ("sign", "sat", "tanh")
 DEPTH_MODES = ("depth", "pitch")
 OUTPUT_NAMES = ("delta_r", "delta_s", "n")
@@ -89,9 +89,9 @@ class ControllerParameters:
     pitch_Q: tuple[float, ...] = (1.0, 100.0)                # q, theta
     pitch_R: float = 1.0
     heading_k_5_9: float = 1.0                               # k_psi of eq. 5.9, s/m (rad per m/s)
-    heading_Phi_5_9: float = math.radians(20.0)              # Phi_psi of eq. 5.9, rad: the fin limit
+    heading_Phi_5_9: float = math.radians(20.0)              # Phi_psi (= k_sigma_psi) of eq. 5.9, rad
     pitch_k_5_9: float = 1.0                                 # k_theta of eq. 5.9, s/m
-    pitch_Phi_5_9: float = math.radians(20.0)                # Phi_theta of eq. 5.9, rad
+    pitch_Phi_5_9: float = math.radians(20.0)                # Phi_theta (= k_sigma_theta) of eq. 5.9, rad
     surge_kp: float = 8.0                                    # speed correction per speed error, 1
     surge_ki: float = 0.1                                    # 1/s
     rudder_limit: float = math.radians(20.0)                 # rad, as the plant's fin limit
@@ -106,8 +106,9 @@ class ControllerParameters:
             value = getattr(self, name)
             if value not in choices:
                 raise ValueError(f"{name} = {value!r} is invalid; valid choices: {', '.join(choices)}")
-        if self.depth_law == "smc_5_9" and self.depth_mode != "pitch":
-            raise ValueError("depth_law = 'smc_5_9' needs depth_mode = 'pitch': eq. 5.9 has a pitch law, no depth law")
+        if self.depth_law in ("smc_5_9", "smc_5_9_fin") and self.depth_mode != "pitch":
+            raise ValueError(f"depth_law = {self.depth_law!r} needs depth_mode = 'pitch': eq. 5.9 has a pitch law, "
+                             "no depth law")
         _positive("u0", self.u0, "m/s")
         for name, order in (("heading_poles", 3), ("depth_poles", 4), ("pitch_poles", 2)):
             object.__setattr__(self, name, _poles(name, getattr(self, name), order))
@@ -115,7 +116,8 @@ class ControllerParameters:
             for gain in ("K_sigma", "Phi", "sta_lambda", "sta_W", "R"):
                 _positive(f"{loop}_{gain}", getattr(self, f"{loop}_{gain}"), "")
         for name in ("heading_k_5_9", "heading_Phi_5_9", "pitch_k_5_9", "pitch_Phi_5_9"):
-            _positive(name, getattr(self, name), "")
+            # k = 0 drops the u sin(theta) terms of eq. 5.9 (their bias, docs/controller.md)
+            _positive(name, getattr(self, name), "", allow_zero=name.endswith("k_5_9"))
         for name, order in (("heading_Q", 3), ("depth_Q", 4), ("pitch_Q", 2)):
             object.__setattr__(self, name, _weights(name, getattr(self, name), order))
         _positive("surge_kp", self.surge_kp, "", allow_zero=True)

@@ -22,11 +22,13 @@ from .thesis_results import CASE_II_NOISE, COEFFICIENT_PERCENTS, COEFFICIENT_STU
 
 UNITS = {"heading": ("heading", "deg", "rudder"), "depth": ("depth", "m", "stern plane")}
 LAW_NAMES = {"smc": "SMC", "hosmc": "HOSMC", "sdre": "SDRE", "sdre_hosmc": "SDRE-HOSMC",
-             "hosmc_3_44b": "HOSMC (3.44b)", "sdre_hosmc_3_44b": "SDRE-HOSMC (3.44b)", "smc_5_9": "SMC (5.9)"}
+             "hosmc_3_44b": "HOSMC (3.44b)", "sdre_hosmc_3_44b": "SDRE-HOSMC (3.44b)", "smc_5_9": "SMC (5.9)",
+             "smc_5_9_fin": "eq. 5.9 as fins"}
 
 # the switching each law uses whatever the `switching` parameter says (loop.py): only SMC reads it
 FIXED_SWITCHING = {"hosmc": "super-twisting", "sdre_hosmc": "super-twisting", "sdre": "none",
-                   "hosmc_3_44b": "sign (3.44b)", "sdre_hosmc_3_44b": "sign (3.44b)", "smc_5_9": "sat (5.9)"}
+                   "hosmc_3_44b": "sign (3.44b)", "sdre_hosmc_3_44b": "sign (3.44b)",
+                   "smc_5_9_fin": "sat (5.9)"}
 
 # our law -> the thesis's law whose published numbers it stands beside: 3.44b is the thesis's HOSMC as printed
 THESIS_COUNTERPART = {"hosmc_3_44b": "hosmc", "sdre_hosmc_3_44b": "sdre_hosmc"}

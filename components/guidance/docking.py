@@ -7,7 +7,9 @@ straight final approach along the approach axis into N3 (the thesis' "final dock
 starting at the stage-2 field minimum or ``final_approach_length`` before N3, whichever is
 farther out, and rounds it to the vehicle's turning radius (smoothing.py). The ``thesis``
 profile hands over to the vector field at the first |q - N3| <= 2D and ends the path where
-Algorithm 1 ends, within epsilon of the stage-2 minimum (eq. 4.13): the dock it arrives at.
+Algorithm 1 ends, within epsilon of the stage-2 minimum (eq. 4.13): N3 itself on the thesis's
+geometry (docs/guidance.md, "The thesis's geometry"); on a geometry where it ends short of N3 the
+vehicle follows its last segment on to N3's plane.
 """
 
 from __future__ import annotations
@@ -50,8 +52,8 @@ class DockingPlan:
     docking_path: np.ndarray
     status: PlanStatus
     message: str
-    # arrival is the crossing of the plane through ``dock`` normal to the approach axis ``axis``
-    # (from behind, on the path from final_approach_index on): N3, or under the thesis profile the path's end
+    # arrival is the crossing of the plane through ``dock`` (N3) normal to the approach axis ``axis``
+    # (from behind, on the path from final_approach_index on)
     dock: np.ndarray
     axis: np.ndarray
 
@@ -85,12 +87,13 @@ def plan_docking_path(
         homing = _homing_leg(q0, geometry, params, obstacles)
         if params.profile == "thesis":
             waypoints, prep = _thesis_path(homing, geometry, params)
-            dock = waypoints[-1]
-            # arrival counts on the last stretch of the path behind the plane through its end
+            # arrival at N3 as under `tuned` (Tables 5.3/5.4 are errors "between the AUV and the dock"): on the
+            # last stretch of the path behind N3's plane; a path that ends short of it (a geometry whose stage-2
+            # minimum is not N3, docs/guidance.md) is followed on along its last segment to that plane
             ahead = np.flatnonzero((waypoints[:-1] - dock) @ axis >= 0.0)
-            final_index = int(ahead[-1]) + 1 if len(ahead) else 0
-            # N3 is passed by, unless the path ends at it (a dock weight that makes N3 the minimum)
-            n3_checked = len(waypoints) if math.dist(dock, geometry.dock) > params.node_clearance else 0
+            final_index = int(ahead[-1]) + 1 if len(ahead) else len(waypoints) - 2
+            # N3 is passed by, unless the path ends at it (a geometry or dock weight that makes N3 the minimum)
+            n3_checked = len(waypoints) if math.dist(waypoints[-1], dock) > params.node_clearance else 0
         else:
             waypoints, final_index, prep = _tuned_path(homing, geometry, params)
             n3_checked = final_index + 1  # N3 only up to the final approach, which ends there

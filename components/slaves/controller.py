@@ -34,9 +34,11 @@ _VECTORS = {"heading_poles": ("pole", "1/s"), "depth_poles": ("pole", "1/s"), "p
             "heading_Q": ("Q", "1"), "depth_Q": ("Q", "1"), "pitch_Q": ("Q", "1")}
 _SCALARS = {
     "heading_law": (None, "smc, hosmc, sdre, sdre_hosmc, hosmc_3_44b (eq. 3.44b as printed), sdre_hosmc_3_44b "
-                          "(SDRE with eq. 3.44b) or smc_5_9 (eq. 5.9)"),
+                          "(SDRE with eq. 3.44b), smc_5_9 (SMC on eq. 5.9's heading command) or smc_5_9_fin (eq. 5.9 "
+                          "read as a fin law)"),
     "depth_law": (None, "smc, hosmc, sdre, sdre_hosmc, hosmc_3_44b (eq. 3.44b as printed), sdre_hosmc_3_44b "
-                        "(SDRE with eq. 3.44b) or smc_5_9 (eq. 5.9, depth_mode pitch)"),
+                        "(SDRE with eq. 3.44b), smc_5_9 (SMC on eq. 5.9's pitch command) or smc_5_9_fin (eq. 5.9 "
+                        "read as a fin law); both 5.9 laws need depth_mode pitch"),
     "switching": (None, "switching function of SMC: sign, sat or tanh (eqs. 3.13-3.15)"),
     "depth_mode": (None, "depth: track z_d; pitch: track theta_d (eq. 5.9)"),
     "u0": ("m/s", "design speed of the linear models (eqs. 3.33-3.34)"),
@@ -49,7 +51,8 @@ _SCALARS = {
                                 ("R", "1", "SDRE control weight Q_u, eq. 3.45"))},
     **{f"{loop}_{gain}_5_9": (unit, f"{text} of eq. 5.9")
        for loop, symbol in (("heading", "psi"), ("pitch", "theta"))
-       for gain, unit, text in (("k", "s/m", f"k_{symbol}"), ("Phi", "rad", f"boundary layer Phi_{symbol}"))},
+       for gain, unit, text in (("k", "s/m", f"k_{symbol} (0 drops the u sin(theta) term)"),
+                                ("Phi", "rad", f"boundary layer Phi_{symbol} (= k_sigma_{symbol} of smc_5_9)"))},
     "surge_kp": ("1", "surge speed feedback gain"),
     "surge_ki": ("1/s", "surge speed integral gain"),
     "rudder_limit": ("rad", "rudder saturation"),

@@ -23,8 +23,10 @@ T = {"heading": 60.0, "depth": 80.0}
 # it; a depth overshoot is also what a vehicle near the seabed cannot afford.
 OVERSHOOT_BOUND = {"heading": 5.0, "depth": 1.0}
 
-# every law but eq. 5.9 as printed, which turns away from the reference (docs/controller.md)
-TRACKING_LAWS = [law for law in LAWS if law != "smc_5_9"]
+# every law but eq. 5.9 read as fins, which turns away from the reference (docs/controller.md); the depth
+# loop has no eq. 5.9 law (5.9 commands pitch)
+TRACKING_LAWS = [law for law in LAWS if law != "smc_5_9_fin"]
+DEPTH_LAWS = [law for law in TRACKING_LAWS if law != "smc_5_9"]
 
 
 @functools.cache
@@ -46,7 +48,7 @@ def test_heading_settles_within_half_a_degree_of_60_deg(law):
     assert overshoot(np.degrees(frame.psi), 60.0) < OVERSHOOT_BOUND["heading"]
 
 
-@pytest.mark.parametrize("law", TRACKING_LAWS)
+@pytest.mark.parametrize("law", DEPTH_LAWS)
 def test_depth_settles_within_a_decimetre_of_10_m(law):
     frame = run("depth", law)
     last = frame[frame.time >= T["depth"] - 15.0]
@@ -54,8 +56,8 @@ def test_depth_settles_within_a_decimetre_of_10_m(law):
     assert overshoot(frame.z, DEPTH_STEP) < OVERSHOOT_BOUND["depth"]
 
 
-@pytest.mark.parametrize("subsystem", ["heading", "depth"])
-@pytest.mark.parametrize("law", TRACKING_LAWS)
+@pytest.mark.parametrize("subsystem, law", [("heading", law) for law in TRACKING_LAWS] +
+                         [("depth", law) for law in DEPTH_LAWS])
 def test_fins_and_shaft_stay_within_their_limits(subsystem, law):
     frame = run(subsystem, law)
     p = ControllerParameters()

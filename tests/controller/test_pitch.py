@@ -8,8 +8,9 @@ import pytest
 from auv_cosim.components.controller import LAWS, AuvController, ControllerInputs, ControllerParameters
 from auv_cosim.components.controller.study import simulate
 
-# every law but eq. 5.9 as printed, which turns away from the reference (docs/controller.md)
-TRACKING_LAWS = [law for law in LAWS if law != "smc_5_9"]
+# every law but eq. 5.9: read as fins it turns away from the reference, read as the SMC's command its
+# k u sin(theta) term biases the pitch (docs/controller.md; tests/controller/test_thesis_laws.py)
+TRACKING_LAWS = [law for law in LAWS if not law.startswith("smc_5_9")]
 
 
 @pytest.mark.parametrize("law", TRACKING_LAWS)

@@ -15,7 +15,7 @@ def same(a, b):
 
 
 @pytest.mark.parametrize("law, mode", [(law, mode) for law in LAWS for mode in ("depth", "pitch")
-                                       if (law, mode) != ("smc_5_9", "depth")])
+                                       if not (law.startswith("smc_5_9") and mode == "depth")])
 def test_outputs_is_pure(law, mode):
     controller = AuvController(ControllerParameters(heading_law=law, depth_law=law, depth_mode=mode))
     for k, x in enumerate(INPUTS):

@@ -63,13 +63,13 @@ def test_figures_accept_the_orchestrators_component_prefixed_columns(short_runs,
 
 
 def test_case_table_names_the_switching_each_law_uses_not_the_unused_parameter():
-    laws = ("smc", "hosmc", "sdre", "hosmc_3_44b", "sdre_hosmc_3_44b", "smc_5_9")
+    laws = ("smc", "hosmc", "sdre", "hosmc_3_44b", "sdre_hosmc_3_44b", "smc_5_9", "smc_5_9_fin")
     metrics = pd.DataFrame([{"subsystem": "heading", "law": law, "noise": True, "percent": 0.0, "switching": "tanh",
                              "rms_output": 1.0, "rms_actuator": 1.0, "total_variation": 1.0, "sign_change_rate": 1.0,
                              "overshoot": 1.0, "settling_time": 1.0} for law in laws])
     rows = [[cell.strip() for cell in line.split("|")[1:4]] for line in case_table(metrics, "heading").splitlines()[2:]]
     assert [r[:2] for r in rows] == [["SMC", "tanh"], ["HOSMC", "super-twisting"], ["SDRE", "none"],
                                      ["HOSMC (3.44b)", "sign (3.44b)"], ["SDRE-HOSMC (3.44b)", "sign (3.44b)"],
-                                     ["SMC (5.9)", "sat (5.9)"]]
+                                     ["SMC (5.9)", "tanh"], ["eq. 5.9 as fins", "sat (5.9)"]]
     # the thesis's HOSMC numbers still stand beside eq. 3.44b as printed
     assert "2.1759" in case_table(metrics, "heading").splitlines()[5]

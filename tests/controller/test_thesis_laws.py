@@ -1,40 +1,96 @@
-"""The thesis's laws as printed: eq. (3.44b) and eq. (5.9), each against its equation on a hand-computed case."""
+"""The thesis's laws as printed: eq. (3.44b) and eq. (5.9) (as the SMC's heading and pitch command, and read as
+fins), each against its equation on a hand-computed case."""
 
 import math
 
 import pytest
 
 from auv_cosim.components.controller import AuvController, ControllerInputs, ControllerParameters
+from auv_cosim.components.controller.study import simulate
 
-LIMIT = math.radians(20.0)     # the fin limit, which is k_sigma of both laws (thesis line 630)
+LIMIT = math.radians(20.0)     # the fin limit, which is k_sigma of 3.44b and of 5.9 read as fins (thesis line 630)
 
 
-def test_5_9_heading_inside_the_boundary_layer():
+def test_5_9_as_fins_heading_inside_the_boundary_layer():
     # psi = 0.1, psi_d = 0.3: psi_tilde / Phi_psi = -0.2 / (20 deg), inside, so -k_sigma sat(..) = +0.2 exactly
     # delta_r = 0.1 - 1 * 1.3 sin(0.1) cos(0.1) + 0.2
-    c = AuvController(ControllerParameters(heading_law="smc_5_9"))
+    c = AuvController(ControllerParameters(heading_law="smc_5_9_fin"))
     delta_r = c.outputs(ControllerInputs(u=1.3, theta=0.1, psi=0.1, psi_d=0.3))[0]
     assert delta_r == pytest.approx(0.1708649349832102, abs=1e-12)
 
 
-def test_5_9_heading_outside_the_boundary_layer_and_wound():
+def test_5_9_as_fins_heading_outside_the_boundary_layer_and_wound():
     # psi = 2 pi (wound once, read as 0), psi_d = 0.5: sat = -1; delta_r = 0 - 1.3 sin(0.1) + 20 deg
-    c = AuvController(ControllerParameters(heading_law="smc_5_9"))
+    c = AuvController(ControllerParameters(heading_law="smc_5_9_fin"))
     delta_r = c.outputs(ControllerInputs(u=1.3, theta=0.1, psi=2.0 * math.pi, psi_d=0.5))[0]
     assert delta_r == pytest.approx(0.2192824087579893, abs=1e-12)
 
 
-def test_5_9_pitch():
+def test_5_9_as_fins_pitch():
     # theta = 0.1, theta_d = -0.05: theta_tilde = 0.15 inside the layer, -k_sigma sat(..) = -0.15
     # delta_s = 0.1 - 1 * 1.3 sin(0.1) - 0.15
-    c = AuvController(ControllerParameters(depth_law="smc_5_9", depth_mode="pitch"))
+    c = AuvController(ControllerParameters(depth_law="smc_5_9_fin", depth_mode="pitch"))
     delta_s = c.outputs(ControllerInputs(u=1.3, theta=0.1, theta_d=-0.05))[1]
     assert delta_s == pytest.approx(-0.1797834416408766, abs=1e-12)
 
 
-def test_5_9_has_no_depth_law():
-    with pytest.raises(ValueError, match="depth_law = 'smc_5_9' needs depth_mode = 'pitch'"):
-        ControllerParameters(depth_law="smc_5_9")
+@pytest.mark.parametrize("law", ["smc_5_9", "smc_5_9_fin"])
+def test_5_9_has_no_depth_law(law):
+    with pytest.raises(ValueError, match=f"depth_law = '{law}' needs depth_mode = 'pitch'"):
+        ControllerParameters(depth_law=law)
+
+
+# eq. 5.9 as the command of the chapter-3 SMC: the fins are those of our SMC given psi_d = psi_c (theta_d = theta_c)
+def _smc_given(reference: dict, x: ControllerInputs, **parameters) -> tuple:
+    return AuvController(ControllerParameters(**parameters)).outputs(x._replace(**reference))
+
+
+@pytest.mark.parametrize("x, psi_c", [
+    # inside the layer (|psi - psi_d| = 0.2 < 20 deg): psi_c = 0.1 - 1.3 sin(0.1) cos(0.1) + 0.2, as above
+    (ControllerInputs(u=1.3, theta=0.1, psi=0.1, psi_d=0.3, v=0.01, r=0.002), 0.1708649349832102),
+    # level: psi_c = psi - (psi - psi_d) = psi_d exactly inside the layer (k_sigma = Phi)
+    (ControllerInputs(u=1.3, psi=0.1, psi_d=0.3, r=0.001), 0.3),
+    # outside (psi_d 1 rad ahead): psi_c = psi + Phi = 20 deg, a bounded step toward psi_d
+    (ControllerInputs(u=1.3, psi=0.0, psi_d=1.0), LIMIT),
+])
+def test_5_9_heading_command_is_the_smc_reference(x, psi_c):
+    c = AuvController(ControllerParameters(heading_law="smc_5_9"))
+    assert c.outputs(x)[0] == pytest.approx(_smc_given({"psi_d": psi_c}, x)[0], abs=1e-12)
+
+
+def test_5_9_pitch_command_is_the_smc_reference():
+    # theta_c = 0.1 - 1 * 1.3 sin(0.1) - 0.15, the printed third line, into the pitch SMC
+    x = ControllerInputs(u=1.3, theta=0.1, theta_d=-0.05, q=0.01)
+    c = AuvController(ControllerParameters(depth_law="smc_5_9", depth_mode="pitch"))
+    expected = _smc_given({"theta_d": -0.1797834416408766}, x, depth_mode="pitch")[1]
+    assert c.outputs(x)[1] == pytest.approx(expected, abs=1e-12)
+
+
+def _pitch_rest(k_theta: float, u: float) -> float:
+    """theta* with theta* + k u sin(theta*) = theta_d: where theta_c = theta_d - k u sin(theta) is tracked."""
+    theta = 0.0
+    for _ in range(50):
+        theta -= (theta + k_theta * u * math.sin(theta) - PITCH_STEP) / (1.0 + k_theta * u * math.cos(theta))
+    return theta
+
+
+PITCH_STEP = math.radians(-10.0)
+
+
+@pytest.mark.parametrize("k_theta", [1.0, 0.0])
+def test_5_9_pitch_rests_where_the_u_sin_theta_term_puts_it(k_theta):
+    # the k u sin(theta) term is part of the command: with k = 1 s/m the vehicle pitches to about -4.35 deg
+    # for theta_d = -10 deg; k = 0 (docs/controller.md: the reading that removes the bias) tracks theta_d
+    p = ControllerParameters(depth_law="smc_5_9", depth_mode="pitch", pitch_k_5_9=k_theta)
+    frame = simulate(p, theta_d=PITCH_STEP, z_d=50.0, T=60.0)
+    rest = _pitch_rest(k_theta, float(frame.u.iloc[-1]))
+    assert math.degrees(abs(frame.theta.iloc[-1] - rest)) < 0.3
+    assert (k_theta > 0.0) == (math.degrees(abs(rest - PITCH_STEP)) > 5.0)
+
+
+def test_5_9_heading_step_settles_on_psi_d():
+    frame = simulate(ControllerParameters(heading_law="smc_5_9"), psi_d=math.radians(60.0), T=100.0)
+    assert math.degrees(abs(frame.psi.iloc[-1] - math.radians(60.0))) < 0.01
 
 
 # The heading design at u0 = 1.3 m/s, poles (-0.6, -0.34, 0) (docs/controller.md, "Gains"): k and h of eq. (3.31)

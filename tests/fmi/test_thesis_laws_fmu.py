@@ -16,7 +16,7 @@ from tests.support import ROOT, with_fmus
 T = 30.0  # s: the heading turn and the reaching phase of both laws
 
 
-@pytest.mark.parametrize("law, mode", [("hosmc_3_44b", "depth"), ("smc_5_9", "pitch")])
+@pytest.mark.parametrize("law, mode", [("hosmc_3_44b", "depth"), ("smc_5_9_fin", "pitch")])
 def test_the_printed_laws_run_through_the_fmu_as_on_the_core(built_fmus, tmp_path, law, mode):
     wiring = with_fmus(load_wiring(ROOT / "examples" / "controller" / "heading_step.toml"), built_fmus)
     wiring = with_overrides(wiring, settings=[f"controller.heading_law={law}", f"controller.depth_law={law}",

@@ -37,10 +37,12 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
     report.set_defaults(handler=_report)
 
 
-# chapter 3's three, then chapter 5's: the matrix, the currents, the laws, the matrix on wide nodes
-CAMPAIGNS = ("controller_study", "controller_switching", "coefficient_study", "docking_matrix", "docking_currents",
-             "docking_laws", "docking_wide", "thesis_path")
-# how the tables name docking_wide.toml's rows: our geometry, not the thesis's (it prints none)
+# chapter 3's three, then chapter 5's: the matrix on the thesis's geometry, the matrix on our default nodes,
+# the currents, the laws, the matrix on wide nodes, figs. 5.5/5.6 through the FMUs, then the profiles' variants
+CAMPAIGNS = ("controller_study", "controller_switching", "coefficient_study", "thesis_matrix", "docking_matrix",
+             "docking_currents", "docking_laws", "docking_wide", "figures_5_5_5_6", "thesis_path")
+# how the tables name the rows on our geometries, not the thesis's (docs/guidance.md, "The thesis's geometry")
+DEFAULT_NODES = "default nodes (ours)"
 WIDE_NODES = "wide nodes (ours)"
 
 
@@ -76,12 +78,12 @@ def build_report(out: Path, workers: int | None = None, runs: Path | None = None
              "Every number below comes from a co-simulation of our FMUs (AuvPlant, AuvController, AuvGuidance) "
              "by the auv-cosim master; the campaign files are in examples/campaigns/. The thesis's numbers are "
              "copied from its figures and tables. Regenerate with `auv-cosim report OUTDIR`.\n"]
-    chapter3, chapter5 = CAMPAIGNS[:3], CAMPAIGNS[3:7]
+    chapter3, chapter5 = CAMPAIGNS[:3], CAMPAIGNS[3:9]
     parts += _chapter3(out / "chapter3", [sweep(n) for n in chapter3])
     say(f"[{next(stages)}/{total}] chapter 4's fields")
     parts += _chapter4(out / "chapter4")
-    matrix, *others = (sweep(n) for n in chapter5)
-    parts += _chapter5(out / "chapter5", matrix, *others)
+    thesis, matrix, *others = (sweep(n) for n in chapter5)
+    parts += _chapter5(out / "chapter5", thesis, matrix, *others)
     parts += _profiles(out / "profiles.md", matrix, sweep("thesis_path"))
     summary = out / "summary.md"
     summary.write_text("\n".join(parts), encoding="utf-8")
@@ -186,18 +188,23 @@ def guidance_profile(settings: dict[str, Any]) -> str:
 Docking = Sequence[tuple[dict[str, Any], dict[str, float]]]
 
 
-def docking_sections(matrix: Docking, wide: Docking = ()) -> list[str]:
-    """The like-for-like tables of the docking matrix, and of its runs on our wide node geometry
-    (docking_wide.toml): the maxima of each guidance profile and speed profile beside the thesis's,
-    then per profile the tests at the dock and upstream."""
+LAW_LABELS = {"smc_5_9": ", eq. 5.9"}  # a case's heading law, when not our chapter-3 SMC, in its row's label
+
+
+def docking_sections(groups: Sequence[tuple[Docking, str]]) -> list[str]:
+    """The like-for-like tables of the docking runs, ``groups`` of (cases, geometry label) in the order
+    the rows go (the thesis's geometry first, labelled ""; ours after): the maxima of each guidance
+    profile, law and speed profile beside the thesis's, then per source the tests at the dock and upstream."""
     from ..mission.tables import SPEEDS, TABLE_NUMBERS, docking_table, maxima_table, upstream_table
 
     results: dict[tuple[str, str], list[dict[str, float]]] = {}
-    for cases, geometry in ((matrix, ""), (wide, f", {WIDE_NODES}")):
-        for settings, errors in cases:
-            source = f"`{guidance_profile(settings)}`{geometry}"
+    for rank, (cases, geometry) in enumerate(groups):
+        ordered = sorted(cases, key=lambda case: (guidance_profile(case[0]) != "thesis",
+                                                  str(case[0].get("controller.heading_law", "smc")) != "smc"))
+        for settings, errors in ordered:
+            law = LAW_LABELS.get(str(settings.get("controller.heading_law", "smc")), "")
+            source = f"`{guidance_profile(settings)}`{law}{geometry}"
             results.setdefault((source, str(settings["guidance.speed_profile"])), []).append(errors)
-    results = dict(sorted(results.items(), key=lambda item: (not item[0][0].startswith("`thesis`"), item[0])))
     parts = ["### Maxima over the 9 tests, beside the thesis's\n", maxima_table(results)]
     for (source, speed), tests in results.items():
         parts += [f"### Guidance profile {source}, {SPEEDS[speed]}: at the dock (thesis Table "
@@ -225,27 +232,54 @@ def _wide_note(wide: CampaignResult) -> str:
             f"geometry of ours, not the thesis's, which prints none. Its docking region is 2D = {region:.0f} m, so "
             f"the starts stay inside it, and test 1's path turns onto the axis ({angle:.0f} deg) {before_end:.0f} m "
             "before its end, where on docking_matrix.toml's nodes the turn comes too late to settle (docs/guidance.md, "
-            "\"Why the thesis path misses\").")
+            "\"Why the thesis path misses\"); on both, the path ends short of N3 and the vehicle flies its last "
+            "segment on to N3's plane.")
 
 
-def _chapter5(out: Path, matrix: CampaignResult, currents: CampaignResult, laws: CampaignResult,
-              wide: CampaignResult) -> list[str]:
+def _thesis_note(thesis: CampaignResult) -> str:
+    """What the rows on the thesis's geometry are, its numbers read from the campaign's guidance parameters."""
+    from ..guidance.geometry import DockingGeometry
+    from ..slaves.guidance import guidance_parameters
+
+    params = guidance_parameters(_guidance_values(thesis, thesis.campaign.cases[0].settings))
+    geometry = DockingGeometry.from_nodes(params.node1, params.node2, params.node3)
+    return (f"The rows without a geometry label fly the thesis's geometry (examples/campaigns/thesis_matrix.toml; "
+            f"docs/guidance.md, \"The thesis's geometry\", derives it): N1, N2 at ({params.node1[0]:g}, "
+            f"{params.node1[1]:g}) and ({params.node2[0]:g}, {params.node2[1]:g}), D = {geometry.radius:.0f} m from N3, "
+            f"Delta_s = {params.switch_length:g} m, so that the `thesis` path ends at N3 itself. Its 9 starts, "
+            f"{math.dist(*(float(thesis.campaign.cases[0].settings[f'plant.{k}0']) for k in 'xy'), (0.0, 0.0)):.0f} m "
+            f"from N3 inside 2D = {geometry.region_radius:.0f} m, follow the pattern of the thesis's rows (mirrored "
+            "pairs, test 9 off the axis; the campaign file says how). `thesis` is our chapter-3 SMC on the LOS "
+            "commands; `thesis`, eq. 5.9 the same SMC on eq. 5.9's heading and pitch commands (docs/controller.md). "
+            f"The rows labelled {DEFAULT_NODES!r} are examples/campaigns/docking_matrix.toml: both profiles on our "
+            "default nodes (-250, -+80, 20), 9 starts of ours 490 m out (10 and 20 deg either side at 10 m and 30 m, "
+            "one on the axis). ")
+
+
+def _chapter5(out: Path, thesis: CampaignResult, matrix: CampaignResult, currents: CampaignResult,
+              laws: CampaignResult, wide: CampaignResult, auv_figures: CampaignResult) -> list[str]:
     from ..controller.table import markdown
     from ..mission.arrival import UPSTREAM_PLANES
     from ..mission.figures import draw_docking
+    from ..mission.fmu_figures import draw_fmu_figures
     from ..mission.guidance_figures import draw_guidance_figures
     from ..slaves.guidance import guidance_parameters
 
     out.mkdir(parents=True, exist_ok=True)
     law_figures = draw_guidance_figures(out)
+    fmu_figures = draw_fmu_figures([(case.name, guidance_parameters(_guidance_values(auv_figures, settings)), frame)
+                                    for case, (settings, frame) in zip(auv_figures.campaign.cases, _cases(auv_figures))],
+                                   out)
     figures: list[Path] = []
     drawn: set[tuple[str, str]] = set()
-    for settings, frame in _cases(matrix):
-        key = (guidance_profile(settings), str(settings["guidance.speed_profile"]))
-        if key not in drawn:  # test 1 of each profile, like the thesis's figures
-            drawn.add(key)
-            figures += draw_docking(frame, guidance_parameters(_guidance_values(matrix, settings)),
-                                    out / f"test1_{key[0]}_{key[1]}")
+    for result, geometry in ((thesis, "thesis_geometry"), (matrix, "default_nodes")):
+        for settings, frame in _cases(result):
+            law = str(settings.get("controller.heading_law", "smc"))
+            key = (guidance_profile(settings), law, str(settings["guidance.speed_profile"]), geometry)
+            if key not in drawn:  # test 1 of each profile, law and geometry, like the thesis's figures
+                drawn.add(key)
+                figures += draw_docking(frame, guidance_parameters(_guidance_values(result, settings)),
+                                        out / f"test1_{key[0]}_{'' if law == 'smc' else law + '_'}{key[2]}_{geometry}")
     current_rows = []
     for settings, e in _docking(currents):
         north, east = float(settings.get("plant.current_north", 0.0)), float(settings.get("plant.current_east", 0.0))
@@ -262,16 +296,16 @@ def _chapter5(out: Path, matrix: CampaignResult, currents: CampaignResult, laws:
         "Like for like with the thesis's Tables 5.3/5.4 (docs/docking.md gives the definitions and why): Δx is the "
         "lateral and Δz the vertical miss (positive to starboard of and below the dock's axis), Δψ and Δθ the "
         "heading and pitch errors against the axis, all where the vehicle crosses the docking plane, interpolated "
-        "between communication points: the plane normal to the axis through the dock, which is N3 for `tuned` and "
-        "the end of its path (Algorithm 1's end) for `thesis`. Δy is how far past the dock along the axis the "
+        "between communication points: the plane normal to the axis through the dock N3, for both profiles. Δy is "
+        "how far past the dock along the axis the "
         "vehicle is where the run stopped (the first communication point past the plane). The same miss and angles "
         f"at the planes {far:g} m and {near:g} m short of the dock, and the RMS of the guidance's distance from its "
         "predefined path over docking preparation (components/mission/arrival.py). The guidance profile `thesis` "
         "flies chapter 4's path without our run-in and smoothing, by plain LOS; `tuned` is our default "
-        "(docs/guidance.md). The 9 starts are ours, not the thesis's (it does not print its own): 490 m from the dock, "
-        "inside the docking region, 10 and 20 deg either side of the approach axis at 10 m and 30 m depth (4 "
-        "mirrored pairs) and one on the axis (examples/campaigns/docking_matrix.toml). " + _wide_note(wide) + "\n",
-        *docking_sections(_docking(matrix), _docking(wide)),
+        "(docs/guidance.md). The thesis does not print its starts: ours are our own choice. " + _thesis_note(thesis)
+        + _wide_note(wide) + "\n",
+        *docking_sections([(_docking(thesis), ""), (_docking(matrix), f", {DEFAULT_NODES}"),
+                           (_docking(wide), f", {WIDE_NODES}")]),
         "### Ocean current of 0.2 m/s from 8 directions (test 1's start, constant speed, `tuned`; not in the "
         "thesis)\n",
         "With a cross current the vehicle crabs: its heading differs from the axis by asin(0.2/1.3) = 8.8 deg "
@@ -280,6 +314,10 @@ def _chapter5(out: Path, matrix: CampaignResult, currents: CampaignResult, laws:
                   "arrival (s)"], current_rows),
         "### Each control law over the 9 starts, constant speed, `tuned` (max abs errors at the dock)\n",
         markdown(["law", "lateral (cm)", "vertical (cm)", "dpsi (deg)", "dtheta (deg)"], law_table),
-        "### Figures of the guidance laws, from the cores (thesis figures 5.4-5.6)\n", _links(law_figures, out),
+        "### Figures 5.5 and 5.6: the AUV model through the FMUs on the thesis's geometry\n",
+        "examples/campaigns/figures_5_5_5_6.toml: the `thesis` profile with the captions' constant (5.5) and "
+        "switching (5.6) weights, our SMC, plain LOS, 1.3 m/s.\n", _links(fmu_figures, out),
+        "### Figures of the guidance laws, from the cores (thesis figures 5.4-5.6 on our nodes, kinematic vehicle)\n",
+        _links(law_figures, out),
         "### Figures (test 1 of each profile)\n", _links(figures, out),
     ]

@@ -42,16 +42,18 @@ def test_the_example_mission_homes_around_the_obstacles_and_docks(built_fmus, tm
         assert clearance > 5.0  # the vehicle, not only the path, keeps clear
 
 
-def test_the_thesis_profile_docks_at_the_end_of_its_path(built_fmus, tmp_path):
-    """guidance.profile = thesis: the path ends at the vector field's stage-2 minimum, 182 m short of
-    N3, and the run stops where the vehicle crosses the plane through that end (docs/guidance.md)."""
+def test_the_thesis_profile_on_our_nodes_flies_its_last_segment_on_to_n3(built_fmus, tmp_path):
+    """guidance.profile = thesis on our default nodes: the path ends at the vector field's stage-2 minimum,
+    182 m short of N3; the vehicle follows its last segment on and the run stops at N3's plane, where
+    Tables 5.3/5.4 measure (docs/guidance.md, "Profiles", row 2)."""
     result, data, _ = dock(built_fmus, tmp_path, ["guidance.profile=thesis"])
     assert result.status == "stopped" and "guidance.done became true" in result.message
     assert data["guidance.phase"].iloc[-1] == 2 and not data["guidance.failed"].any()
     start = tuple(data[f"plant.{v}"].iloc[0] for v in "xyz")
     target = docking_target(guidance_parameters({"profile": "thesis", "obstacles_json": load_wiring(
         ROOT / "examples" / "docking.toml").components["guidance"].parameters["obstacles_json"]}), start)
-    assert math.dist(target.dock, GEOMETRY.dock) == pytest.approx(182.0, abs=1.5)
+    assert math.dist(target.dock, GEOMETRY.dock) == 0.0
+    assert math.dist(target.waypoints[-1], GEOMETRY.dock) == pytest.approx(182.0, abs=1.5)
     arrival = arrival_of(data, target)
     assert arrival is not None and result.end_time - arrival.time <= 0.05  # stopped at that plane
     # homing brings the vehicle to the gate on the axis, and from there the field runs along it

@@ -62,10 +62,10 @@ def figure(runs: Sequence[Run], outdir: Path, prefix: str, plant: str = "plant")
     ax.legend(loc="lower right", fontsize=8)
     number, kind = CAPTIONS[prefix]
     _chart(ax, f"{kind} {_weights_label(params)}; level sets of |Q| for {list(params.weights_stage2)}")
-    fig.suptitle(f"{number} after the thesis: the AUV model (AuvPlant), our SMC (AuvController) and plain LOS "
-                 "(AuvGuidance, profile thesis) through the FMUs at 1.3 m/s,\non the thesis's geometry "
-                 f"(D = {geometry.radius:.0f} m) from OUR {len(mine)} starts; the centre node N3 is the destination",
-                 fontsize=9)
+    fig.suptitle(f"{number} after the thesis: the AUV model (AuvPlant), our SMC (AuvController) and plain LOS\n"
+                 "(AuvGuidance, profile thesis) through the FMUs at 1.3 m/s, on the thesis's geometry "
+                 f"(D = {geometry.radius:.0f} m),\nfrom OUR {len(mine)} starts; the centre node N3 is the destination; "
+                 "past the path's end the AUV flies its last segment on to N3's plane", fontsize=8)
     return _save(fig, outdir, f"{prefix.replace('fig5_', 'fig5_0')}_auv_fmus.png")
 
 

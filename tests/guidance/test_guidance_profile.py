@@ -46,9 +46,10 @@ def test_the_thesis_path_ends_at_the_stage_2_minimum_without_a_run_in():
     run_in = tuned.waypoints[tuned.final_approach_index:]
     assert np.linalg.norm(run_in[-1] - run_in[0]) > 80.0 and np.abs(run_in[:, 1:] - GEOMETRY.dock[1:]).max() < 1e-9
     assert np.linalg.norm(thesis.waypoints[-1] - STAGE2) <= GuidanceParams().field_epsilon
-    assert np.array_equal(thesis.dock, thesis.waypoints[-1]) and np.allclose(thesis.axis, GEOMETRY.axis)
+    # it arrives at N3 all the same (Tables 5.3/5.4 measure at the dock), flying its last segment on
+    assert np.array_equal(thesis.dock, GEOMETRY.dock) and np.allclose(thesis.axis, GEOMETRY.axis)
     # nothing of the thesis path lies between its end and N3
-    assert ((thesis.waypoints - thesis.dock) @ GEOMETRY.axis).max() == pytest.approx(0.0, abs=1e-9)
+    assert ((thesis.waypoints - thesis.waypoints[-1]) @ GEOMETRY.axis).max() == pytest.approx(0.0, abs=1e-9)
 
 
 def test_the_thesis_path_is_the_virtual_vehicle_track_without_smoothing():
@@ -110,12 +111,19 @@ def test_the_thesis_profile_steers_by_plain_los_without_integral_action():
     assert commands["tuned"][1] < commands["tuned"][0] - 0.01
 
 
-def test_the_thesis_guidance_arrives_at_the_end_of_its_path():
+def test_the_thesis_guidance_flies_past_the_end_of_its_path_to_n3():
+    # on our default nodes the path ends 182.55 m short of N3: past its end the vehicle is steered along
+    # the last segment (here the axis) at cruise speed, and arrives only at N3's plane
     guidance = Guidance(GuidanceParams(profile="thesis"))
     guidance.plan(-490.0, 0.0, 20.0)
-    end = guidance.plan_result.dock
-    before = guidance.update(0.0, end[0] - 0.05, 0.0, 20.0, 0.0, 0.0, 1.3)
-    after = guidance.update(0.05, end[0] + 0.015, 0.0, 20.0, 0.0, 0.0, 1.3)
+    end = guidance.plan_result.waypoints[-1]
+    assert end[0] == pytest.approx(-182.55, abs=0.5)
+    past = guidance.update(0.0, end[0] + 1.0, 0.0, 20.0, 0.0, 0.0, 1.3)
+    assert not past.done and past.phase == 1 and past.u_d == 1.3
+    beside = guidance.update(0.05, -100.0, 2.0, 20.0, 0.0, 0.0, 1.3)
+    assert beside.psi_d == pytest.approx(math.atan(-2.0 / 10.0)) and not beside.done
+    before = guidance.update(0.1, -0.05, 0.0, 20.0, 0.0, 0.0, 1.3)
+    after = guidance.update(0.15, 0.015, 0.0, 20.0, 0.0, 0.0, 1.3)
     assert not before.done and after.done and after.phase == 2 and after.u_d == 0.0
     assert after.distance_to_dock == pytest.approx(0.015)
 
@@ -146,10 +154,10 @@ def test_thesis_homing_rides_the_influence_sphere_of_the_obstacles():
     assert clearance("thesis") >= bound > clearance("tuned")  # Khatib's fading force lets the path in
 
 
-def test_thesis_arrival_counts_only_on_the_last_stretch_behind_the_end_plane():
-    """A start beside the dock: the path begins ahead of the plane through its end and comes back
-    behind it; only a crossing after that counts as arrival (final_approach_index)."""
+def test_thesis_arrival_counts_only_on_the_last_stretch_behind_the_dock_plane():
+    """A start beside the dock: the path begins on or ahead of N3's plane and comes back behind it;
+    only a crossing after that counts as arrival (final_approach_index)."""
     result = plan("thesis", (0.0, -600.0, 20.0))
     along = (result.waypoints - result.dock) @ GEOMETRY.axis
     k = result.final_approach_index
-    assert along[:k].max() >= 0.0 and (along[k:-1] < 0.0).all() and along[-1] == 0.0
+    assert along[:k].max() >= 0.0 and (along[k:] < 0.0).all()

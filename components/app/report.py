@@ -247,7 +247,7 @@ def _thesis_note(thesis: CampaignResult) -> str:
             f"docs/guidance.md, \"The thesis's geometry\", derives it): N1, N2 at ({params.node1[0]:g}, "
             f"{params.node1[1]:g}) and ({params.node2[0]:g}, {params.node2[1]:g}), D = {geometry.radius:.0f} m from N3, "
             f"Delta_s = {params.switch_length:g} m, so that the `thesis` path ends at N3 itself. Its 9 starts, "
-            f"{math.dist(*(float(thesis.campaign.cases[0].settings[f'plant.{k}0']) for k in 'xy'), (0.0, 0.0)):.0f} m "
+            f"{math.dist([float(thesis.campaign.cases[0].settings[f'plant.{k}0']) for k in 'xy'], geometry.dock[:2]):.0f} m "
             f"from N3 inside 2D = {geometry.region_radius:.0f} m, follow the pattern of the thesis's rows (mirrored "
             "pairs, test 9 off the axis; the campaign file says how). `thesis` is our chapter-3 SMC on the LOS "
             "commands; `thesis`, eq. 5.9 the same SMC on eq. 5.9's heading and pitch commands (docs/controller.md). "

@@ -230,7 +230,7 @@ def test_the_controller_state_round_trips_under_every_law(law):
     """The slave class in Python, without FMI: every law's memory (SDRE included) is in the state."""
     slave = AuvController(instance_name="controller")
     slave.heading_law = slave.depth_law = law
-    slave.depth_mode = "pitch" if law == "smc_5_9" else "depth"   # eq. 5.9 has no depth law
+    slave.depth_mode = "pitch" if law.startswith("smc_5_9") else "depth"   # eq. 5.9 has no depth law
     slave.exit_initialization_mode()
 
     vr = {port.name: i for i, port in enumerate(slave.ports)}  # CoreSlave registers the ports in order

@@ -23,10 +23,12 @@ T = {"heading": 60.0, "depth": 80.0}
 # it; a depth overshoot is also what a vehicle near the seabed cannot afford.
 OVERSHOOT_BOUND = {"heading": 5.0, "depth": 1.0}
 
-# every law but eq. 5.9 as printed, which turns away from the reference, and eq. 3.43 as printed (n = 3), which
-# on the pole-placement surface settles 2 deg and 1.3 m beyond the step and on the SDRE's overshoots the depth
-# by 1.5 % (docs/controller.md; tests/controller/test_thesis_laws.py tests it against its equation)
-TRACKING_LAWS = [law for law in LAWS if law not in ("smc_5_9", "hosmc_3_43", "sdre_hosmc_3_43")]
+# every law but eq. 5.9 read as fins, which turns away from the reference, and eq. 3.43 as printed (n = 3),
+# which on the pole-placement surface settles 2 deg and 1.3 m beyond the step and on the SDRE's overshoots
+# the depth by 1.5 % (docs/controller.md; tests/controller/test_thesis_laws.py tests it against its equation);
+# the depth loop has no eq. 5.9 law (5.9 commands pitch)
+TRACKING_LAWS = [law for law in LAWS if law not in ("smc_5_9_fin", "hosmc_3_43", "sdre_hosmc_3_43")]
+DEPTH_LAWS = [law for law in TRACKING_LAWS if law != "smc_5_9"]
 
 
 @functools.cache
@@ -48,7 +50,7 @@ def test_heading_settles_within_half_a_degree_of_60_deg(law):
     assert overshoot(np.degrees(frame.psi), 60.0) < OVERSHOOT_BOUND["heading"]
 
 
-@pytest.mark.parametrize("law", TRACKING_LAWS)
+@pytest.mark.parametrize("law", DEPTH_LAWS)
 def test_depth_settles_within_a_decimetre_of_10_m(law):
     frame = run("depth", law)
     last = frame[frame.time >= T["depth"] - 15.0]
@@ -56,8 +58,8 @@ def test_depth_settles_within_a_decimetre_of_10_m(law):
     assert overshoot(frame.z, DEPTH_STEP) < OVERSHOOT_BOUND["depth"]
 
 
-@pytest.mark.parametrize("subsystem", ["heading", "depth"])
-@pytest.mark.parametrize("law", TRACKING_LAWS)
+@pytest.mark.parametrize("subsystem, law", [("heading", law) for law in TRACKING_LAWS] +
+                         [("depth", law) for law in DEPTH_LAWS])
 def test_fins_and_shaft_stay_within_their_limits(subsystem, law):
     frame = run(subsystem, law)
     p = ControllerParameters()

@@ -8,9 +8,10 @@ import pytest
 from auv_cosim.components.controller import LAWS, AuvController, ControllerInputs, ControllerParameters
 from auv_cosim.components.controller.study import simulate
 
-# every law but eq. 5.9 as printed, which turns away from the reference, and eq. 3.43 as printed on the
-# pole-placement surface, which holds theta 3.4 deg off at -10 deg (docs/controller.md)
-TRACKING_LAWS = [law for law in LAWS if law not in ("smc_5_9", "hosmc_3_43")]
+# every law but eq. 5.9 (read as fins it turns away from the reference, read as the SMC's command its
+# k u sin(theta) term biases the pitch) and eq. 3.43 as printed on the pole-placement surface, which holds
+# theta 3.4 deg off at -10 deg (docs/controller.md; tests/controller/test_thesis_laws.py)
+TRACKING_LAWS = [law for law in LAWS if not law.startswith("smc_5_9") and law != "hosmc_3_43"]
 
 
 @pytest.mark.parametrize("law", TRACKING_LAWS)

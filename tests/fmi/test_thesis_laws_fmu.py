@@ -16,7 +16,7 @@ from tests.support import ROOT, with_fmus
 T = 30.0  # s: the heading turn and the reaching phase of both laws
 
 
-@pytest.mark.parametrize("law, mode, order", [("hosmc_3_44b", "depth", 3), ("smc_5_9", "pitch", 3),
+@pytest.mark.parametrize("law, mode, order", [("hosmc_3_44b", "depth", 3), ("smc_5_9_fin", "pitch", 3),
                                               ("hosmc_3_43", "depth", 4), ("sdre_hosmc_3_43", "depth", 3)])
 def test_the_printed_laws_run_through_the_fmu_as_on_the_core(built_fmus, tmp_path, law, mode, order):
     wiring = with_fmus(load_wiring(ROOT / "examples" / "controller" / "heading_step.toml"), built_fmus)

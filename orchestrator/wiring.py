@@ -12,7 +12,6 @@ import re
 import reprlib
 import tomllib
 from dataclasses import dataclass, field, replace
-from enum import StrEnum
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -20,62 +19,18 @@ from typing import Any
 from . import plugins
 from .errors import WiringError, did_you_mean, missing_file, printable
 
-TOP_LEVEL = {"experiment", "components", "sources", "connections", "events", "output"}
-INTERPOLATIONS = ("linear", "hold")
-EXTRAPOLATIONS = ("hold", "error")
+from .wiring_keys import (ARROW_PATTERN, COMPONENT, CONNECTION, EVENT, EXPERIMENT, FMI_INTEGER, NAME_PATTERN, OUTPUT,
+                          REFERENCE_PATTERN, SETTINGS, SOURCE, Coupling, ExchangeKind, Initialization, Key,
+                          MasterAlgorithm, NanPolicy)
+from .wiring_keys import TOP_LEVEL as _TOP_LEVEL
 
-
-class MasterAlgorithm(StrEnum):
-    """experiment.algorithm: how the slaves step (core/algorithm.py)."""
-
-    JACOBI = "jacobi"
-    GAUSS_SEIDEL = "gauss-seidel"
-
-
-class ExchangeKind(StrEnum):
-    """experiment.exchange: consistent values at a point, or each output read once after a step."""
-
-    CONSISTENT = "consistent"
-    DELAYED = "delayed"
-
-
-class Initialization(StrEnum):
-    """experiment.initialization: an exchange in initialization mode, or none."""
-
-    EXCHANGE = "exchange"
-    NONE = "none"
-
-
-class Coupling(StrEnum):
-    """experiment.coupling: explicit, or each step repeated from saved states until its inputs settle."""
-
-    EXPLICIT = "explicit"
-    ITERATIVE = "iterative"
-
-
-class NanPolicy(StrEnum):
-    """experiment.nan: what a NaN or Inf among the exchanged Real outputs does."""
-
-    ERROR = "error"
-    WARN = "warn"
-    IGNORE = "ignore"
-
-
-def _names(kind: type[StrEnum]) -> tuple[str, ...]:
-    return tuple(member.value for member in kind)
-
-
-ALGORITHMS, EXCHANGES, INITIALIZATIONS = _names(MasterAlgorithm), _names(ExchangeKind), _names(Initialization)
-COUPLINGS, NAN_POLICIES = _names(Coupling), _names(NanPolicy)
-_SETTINGS = {"algorithm": MasterAlgorithm, "exchange": ExchangeKind, "initialization": Initialization,
-             "coupling": Coupling, "nan": NanPolicy}
+TOP_LEVEL = set(_TOP_LEVEL)
 STEP_TOLERANCE = 1e-9  # of a step: a remainder this small is rounding, not a shorter last step
 MAX_STEPS = 2**31 - 1  # communication steps in one experiment
 MAX_NESTING = 16  # levels of tables and lists in a wiring or campaign file
-FMI_INTEGER = (-(2**31), 2**31 - 1)  # fmi2Integer is a C int
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-_REFERENCE = re.compile(r"^(?P<file>.+\.py):(?P<name>[A-Za-z_][A-Za-z0-9_]*)$")  # python = "file.py:ClassName"
-_ARROW = re.compile(r"^\s*([^\s]+)\s*->\s*([^\s]+)\s*$")
+_NAME = re.compile(NAME_PATTERN)
+_REFERENCE = re.compile(REFERENCE_PATTERN)
+_ARROW = re.compile(ARROW_PATTERN)
 
 Value = float | int | bool | str
 
@@ -103,7 +58,7 @@ class Experiment:
 
     def __post_init__(self) -> None:
         """The typed settings from their names, as a wiring or SSP file gives them (ValueError if none)."""
-        for name, kind in _SETTINGS.items():
+        for name, kind in SETTINGS.items():
             object.__setattr__(self, name, kind(getattr(self, name)))
 
     @cached_property  # read at every step
@@ -176,6 +131,7 @@ class Output:
     plots: bool = True
     figures: str = ""
     interval: float | None = None  # s between logged rows, a multiple of the step; None: every step
+    format: str = "csv"  # of the results file: csv, mat or parquet (orchestrator/results/formats.py)
 
     def every(self, step: float) -> int:
         """Log every n-th communication point; raises ValueError if interval is no multiple of the step."""
@@ -254,8 +210,9 @@ def load_wiring(path: Path | str) -> Wiring:
     return parse_wiring(read_toml(path, "wiring"), path)
 
 
-def parse_wiring(data: dict[str, Any], path: Path) -> Wiring:
-    reader = TableReader(str(path))
+def parse_wiring(data: dict[str, Any], path: Path, source: str = "") -> Wiring:
+    """A wiring from its tables; relative paths are from path's folder, errors name `source` (default: path)."""
+    reader = TableReader(source or str(path))
     reader.keys("", data, TOP_LEVEL)
     experiment = _experiment(reader, reader.table("experiment", data.get("experiment", {})))
     components = _components(reader, data.get("components"), path.parent)
@@ -268,9 +225,9 @@ def parse_wiring(data: dict[str, Any], path: Path) -> Wiring:
 
 def with_overrides(wiring: Wiring, stop: float | None = None, step: float | None = None,
                    settings: list[str] = (), origins: dict[str, tuple[str, str]] | None = None,
-                   real_time: float | None = None) -> Wiring:
-    """Apply the command line's --stop, --step and --set comp.name=value. An error names the option,
-    or, for a setting listed in origins ("comp.name" -> (source, key)), where it was given."""
+                   real_time: float | None = None, results_format: str | None = None) -> Wiring:
+    """Apply the command line's --stop, --step, --set comp.name=value, --real-time and --format. An error
+    names the option, or, for a setting listed in origins ("comp.name" -> (source, key)), where it was given."""
     reader = TableReader("command line")
     experiment = wiring.experiment
     given = []
@@ -286,6 +243,9 @@ def with_overrides(wiring: Wiring, stop: float | None = None, step: float | None
         experiment = replace(experiment, real_time=_real_time(reader, "--real-time", real_time))
     if real_time is not None or given:
         _check_pace(reader, experiment, "--real-time" if real_time is not None else " ".join(given))
+    output = wiring.output
+    if results_format is not None:
+        output = replace(output, format=reader.string("--format", results_format, OUTPUT["format"].choices))
     components = dict(wiring.components)
     for setting in settings:
         target, sep, text = setting.partition("=")
@@ -298,7 +258,7 @@ def with_overrides(wiring: Wiring, stop: float | None = None, step: float | None
         old = components[component]
         components[component] = replace(old, parameters={**old.parameters, name: text.strip()},
                                         origins={**old.origins, name: (source, key)})
-    return replace(wiring, experiment=experiment, components=components)
+    return replace(wiring, experiment=experiment, components=components, output=output)
 
 
 class TableReader:
@@ -319,6 +279,35 @@ class TableReader:
                     hint = (f"in TOML a key after the [{where}] header belongs to that table; "
                             f"move {key} above the first [table] header")
                 raise self.fail(name, "unknown key", hint)
+
+    def get(self, where: str, table: dict[str, Any], name: str, spec: Key, base: Path | None = None) -> Any:
+        """Key `name` of the table at `where`, checked by its definition (wiring_keys.py), or its default."""
+        key = f"{where}.{name}"
+        if name not in table:
+            if spec.required:
+                raise self.fail(key, "missing")
+            return dict(spec.default) if isinstance(spec.default, dict) else spec.default
+        value = table[name]
+        if spec.kind == "number":
+            return self.number(key, value)
+        if spec.kind == "integer":
+            return self.integer(key, value, spec.minimum)
+        if spec.kind == "boolean":
+            return self.boolean(key, value)
+        if spec.kind == "string":
+            return self.string(key, value, spec.choices)
+        if spec.kind == "strings":
+            return self.strings(key, value)
+        if spec.kind == "path":
+            return self.path(key, value, base)
+        if spec.kind == "real_time":
+            return _real_time(self, key, value)
+        if spec.kind == "relaxation":
+            return _relaxation(self, key, value)
+        table = self.table(key, value)  # scalars, texts: what each entry must be is the caller's to check
+        for entry, text in table.items() if spec.kind == "texts" else ():
+            self.string(f"{key}.{entry}", text, spec.choices)
+        return dict(table)
 
     def table(self, key: str, value: Any) -> dict[str, Any]:
         if not isinstance(value, dict):
@@ -393,7 +382,7 @@ def _check_times(reader: TableReader, e: Experiment, key: str) -> None:
     for name in ("start", "stop", "step"):
         if not finite_float(getattr(e, name)):
             raise reader.fail(key, f"{name} must be a finite number, got {getattr(e, name)}")
-    if e.step <= 0:
+    if e.step <= EXPERIMENT["step"].above:
         raise reader.fail(key, f"step must be > 0, got {e.step:g}")
     if e.stop <= e.start:
         raise reader.fail(key, f"stop ({e.stop:g}) must be after start ({e.start:g})")
@@ -445,35 +434,15 @@ def loop_problem(tolerance: float, relaxation: str | float) -> tuple[str, str, s
 
 
 def _experiment(r: TableReader, t: dict[str, Any]) -> Experiment:
-    r.keys("experiment", t, {"start", "stop", "step", "algorithm", "order", "stop_when", "nan", "init_iterations",
-                                 "exchange", "initialization", "call_timeout", "real_time", "fail_when",
-                                 "loop_tolerance", "loop_iterations", "loop_relaxation", "coupling"})
+    r.keys("experiment", t, set(EXPERIMENT))
     for required in ("stop", "step"):
         if required not in t:
             raise r.fail(f"experiment.{required}", "missing", "every wiring file sets experiment.stop and .step in s")
-    e = Experiment(
-        start=r.number("experiment.start", t.get("start", 0.0)),
-        stop=r.number("experiment.stop", t["stop"]),
-        step=r.number("experiment.step", t["step"]),
-        algorithm=r.string("experiment.algorithm", t.get("algorithm", "jacobi"), ALGORITHMS),
-        order=r.strings("experiment.order", t.get("order", [])),
-        stop_when=r.string("experiment.stop_when", t.get("stop_when", "")),
-        nan=r.string("experiment.nan", t.get("nan", "error"), NAN_POLICIES),
-        init_iterations=r.integer("experiment.init_iterations", t.get("init_iterations", 20), 1),
-        exchange=r.string("experiment.exchange", t.get("exchange", "consistent"), EXCHANGES),
-        initialization=r.string("experiment.initialization", t.get("initialization", "exchange"), INITIALIZATIONS),
-        call_timeout=r.number("experiment.call_timeout", t["call_timeout"]) if "call_timeout" in t else None,
-        real_time=_real_time(r, "experiment.real_time", t["real_time"]) if "real_time" in t else None,
-        fail_when=r.string("experiment.fail_when", t.get("fail_when", "")),
-        loop_tolerance=r.number("experiment.loop_tolerance", t.get("loop_tolerance", 1e-10)),
-        loop_iterations=r.integer("experiment.loop_iterations", t.get("loop_iterations", 100), 1),
-        loop_relaxation=_relaxation(r, "experiment.loop_relaxation", t.get("loop_relaxation", "aitken")),
-        coupling=r.string("experiment.coupling", t.get("coupling", "explicit"), COUPLINGS),
-    )
+    e = Experiment(**{name: r.get("experiment", t, name, spec) for name, spec in EXPERIMENT.items()})
     problem = loop_problem(e.loop_tolerance, e.loop_relaxation)
     if problem:
         raise r.fail(f"experiment.{problem[0]}", *problem[1:])
-    if e.call_timeout is not None and e.call_timeout <= 0:
+    if e.call_timeout is not None and e.call_timeout <= EXPERIMENT["call_timeout"].above:
         raise r.fail("experiment.call_timeout", f"must be > 0 s, got {e.call_timeout:g}", "leave it out for no limit")
     _check_times(r, e, "experiment")
     _check_pace(r, e, "experiment.real_time")
@@ -500,17 +469,17 @@ def _components(r: TableReader, value: Any, base: Path) -> dict[str, Component]:
         if not _NAME.match(name):
             raise r.fail(key, "component names must be identifiers (letters, digits, _; no dots)")
         spec = r.table(key, spec)
-        r.keys(key, spec, {"fmu", "python", "parameters", "step_multiple", "isolate"})
+        r.keys(key, spec, set(COMPONENT))
         path, python_class = _model(r, key, spec, base)
-        parameters = r.table(f"{key}.parameters", spec.get("parameters", {}))
+        parameters = r.get(key, spec, "parameters", COMPONENT["parameters"])
         for pname, pvalue in parameters.items():
             r.scalar(f"{key}.parameters.{pname}", pvalue)
         components[name] = Component(
             name=name,
             fmu=path,
-            parameters=dict(parameters),
-            step_multiple=r.integer(f"{key}.step_multiple", spec.get("step_multiple", 1), 1),
-            isolate=r.boolean(f"{key}.isolate", spec["isolate"]) if "isolate" in spec else None,
+            parameters=parameters,
+            step_multiple=r.get(key, spec, "step_multiple", COMPONENT["step_multiple"]),
+            isolate=r.get(key, spec, "isolate", COMPONENT["isolate"]),
             python_class=python_class,
         )
         if python_class and components[name].isolate:
@@ -553,25 +522,16 @@ def _sources(r: TableReader, table: dict[str, Any], base: Path, components: dict
         if name in components:
             raise r.fail(key, f"a component is named {name!r} too", "give the source a name of its own")
         spec = r.table(key, spec)
-        r.keys(key, spec, {"csv", "constant", "interpolation", "extrapolation", "units", "types"})
+        r.keys(key, spec, set(SOURCE))
         if ("csv" in spec) == ("constant" in spec):
             raise r.fail(key, "give either csv = \"file.csv\" or constant = { NAME = value, ... }")
-        constant = r.table(f"{key}.constant", spec.get("constant", {}))
+        constant = r.get(key, spec, "constant", SOURCE["constant"])
         for signal, value in constant.items():
             if not isinstance(value, (bool, int, float, str)) or (isinstance(value, float) and not math.isfinite(value)):
                 raise r.fail(f"{key}.constant.{signal}", f"expected a finite number, a boolean or a string, got {value!r}")
-        units, types = r.table(f"{key}.units", spec.get("units", {})), r.table(f"{key}.types", spec.get("types", {}))
-        for column, unit in units.items():
-            r.string(f"{key}.units.{column}", unit)
-        for column, kind in types.items():
-            r.string(f"{key}.types.{column}", kind, ("Real", "Integer", "Boolean"))
-        sources[name] = Source(
-            name=name,
-            csv=r.path(f"{key}.csv", spec["csv"], base) if "csv" in spec else None,
-            constant=dict(constant),
-            interpolation=r.string(f"{key}.interpolation", spec.get("interpolation", "linear"), INTERPOLATIONS),
-            extrapolation=r.string(f"{key}.extrapolation", spec.get("extrapolation", "hold"), EXTRAPOLATIONS),
-            units=dict(units), types=dict(types))
+        values = {field_name: r.get(key, spec, field_name, definition, base)
+                  for field_name, definition in SOURCE.items() if field_name != "constant"}
+        sources[name] = Source(name=name, constant=constant, **values)
     return sources
 
 
@@ -588,20 +548,11 @@ def _connections(r: TableReader, value: Any) -> list[Connection]:
             connections.append(Connection(match[1], match[2], key))
             continue
         item = r.table(key, item)
-        r.keys(key, item, {"from", "to", "variables", "gain", "offset", "convert"})
-        for end in ("from", "to"):
-            if end not in item:
-                raise r.fail(f"{key}.{end}", "missing")
-        source, target = r.string(f"{key}.from", item["from"]), r.string(f"{key}.to", item["to"])
-        gain = r.number(f"{key}.gain", item["gain"]) if "gain" in item else None
-        offset = r.number(f"{key}.offset", item["offset"]) if "offset" in item else None
-        convert = item.get("convert", False)
-        if not isinstance(convert, bool):
-            raise r.fail(f"{key}.convert", f"expected true or false, got {convert!r}")
+        r.keys(key, item, set(CONNECTION))
+        source, target, names, gain, offset, convert = (r.get(key, item, name, spec) for name, spec in CONNECTION.items())
         if convert and (gain is not None or offset is not None):
             raise r.fail(key, "give either convert = true or an explicit gain/offset, not both")
-        if "variables" in item:
-            names = r.strings(f"{key}.variables", item["variables"])
+        if names is not None:
             if "." in source or "." in target:
                 raise r.fail(key, "with 'variables', from and to name components only", "e.g. from = \"plant\"")
             connections += [Connection(f"{source}.{n}", f"{target}.{n}", key, gain, offset, convert) for n in names]
@@ -617,13 +568,13 @@ def _events(r: TableReader, value: Any, experiment: Experiment) -> list[Event]:
     for i, item in enumerate(value):
         key = f"events[{i}]"
         item = r.table(key, item)
-        r.keys(key, item, {"time", "set"})
-        if "time" not in item or "set" not in item:
+        r.keys(key, item, set(EVENT))
+        if any(name not in item for name in EVENT):
             raise r.fail(key, "an event needs time and set", "e.g. time = 10.0, set = { \"controller.psi_d\" = 1.05 }")
-        time = r.number(f"{key}.time", item["time"])
+        time = r.get(key, item, "time", EVENT["time"])
         if not experiment.start <= time <= experiment.stop:
             raise r.fail(f"{key}.time", f"{time:g} s lies outside the experiment [{experiment.start:g}, {experiment.stop:g}]")
-        assignments = r.table(f"{key}.set", item["set"])
+        assignments = r.get(key, item, "set", EVENT["set"])
         if not assignments:
             raise r.fail(f"{key}.set", "sets nothing")
         for ref, assigned in assignments.items():
@@ -633,13 +584,12 @@ def _events(r: TableReader, value: Any, experiment: Experiment) -> list[Event]:
 
 
 def _output(r: TableReader, t: dict[str, Any], base: Path) -> Output:
-    r.keys("output", t, {"dir", "log", "plots", "figures", "interval"})
-    plots = t.get("plots", True)
-    if not isinstance(plots, bool):
-        raise r.fail("output.plots", f"expected true or false, got {plots!r}")
-    directory = r.path("output.dir", t["dir"], base) if "dir" in t else None
-    figures = r.string("output.figures", t["figures"], plugins.names("figures")) if "figures" in t else ""
-    interval = r.number("output.interval", t["interval"]) if "interval" in t else None
-    if interval is not None and interval <= 0:
-        raise r.fail("output.interval", f"must be > 0 s, got {interval:g}")
-    return Output(directory, r.strings("output.log", t.get("log", [])), plots, figures, interval)
+    r.keys("output", t, set(OUTPUT))
+    figures = OUTPUT["figures"]
+    if "figures" in t:  # the choices are the installed figure plugins
+        figures = Key(figures.kind, figures.description, figures.default, choices=tuple(plugins.names("figures")))
+    output = Output(**{name: r.get("output", t, name, figures if name == "figures" else spec, base)
+                       for name, spec in OUTPUT.items()})
+    if output.interval is not None and output.interval <= OUTPUT["interval"].above:
+        raise r.fail("output.interval", f"must be > 0 s, got {output.interval:g}")
+    return output

@@ -7,13 +7,14 @@ import dataclasses
 import os
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..errors import one_line
 from ..exits import EXIT_FAILED, EXIT_OK
 from ..jsonout import json_option, print_json
 
 if TYPE_CHECKING:
+    from ..core.execution import RunResult
     from ..wiring import Wiring
 
 
@@ -32,7 +33,10 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                           "the summary says how late the steps were")
     run.add_argument("--set", action="append", default=[], metavar="COMP.NAME=VALUE",
                      help="set a parameter or input start value, e.g. --set plant.u0=1.3 (repeatable)")
-    run.add_argument("--no-plots", action="store_true", help="write the CSV only")
+    run.add_argument("--no-plots", action="store_true", help="write the results only, no plots")
+    run.add_argument("--format", choices=("csv", "mat", "parquet"),
+                     help="results file format (default: output.format of the wiring file, else csv); "
+                          "mat and parquet are written at the end of a run, from its CSV (docs/wiring.md)")
     json_option(run, "the run's summary")
     run.add_argument("--isolate", action="store_true",
                      help="run every FMU in a worker process of its own, so that a crash or hang inside one "
@@ -51,44 +55,50 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _simulate(args: argparse.Namespace, wiring: Wiring) -> int:
-    from ..core.execution import run
-    from ..results.figure_worker import FigureWorker
-    from ..results.metadata import sidecar
+    from ..api import execute
     from ..wiring import with_overrides
 
-    wiring = with_overrides(wiring, args.stop, args.step, args.set, real_time=args.real_time)
+    wiring = with_overrides(wiring, args.stop, args.step, args.set, real_time=args.real_time,
+                            results_format=args.format)
     out_dir = args.out or wiring.output.dir or Path("out") / args.wiring.stem
     say = (lambda text: None) if args.quiet else (lambda text: print(text, file=sys.stderr))
-    # figures are drawn by a worker that imports matplotlib while the run steps (figure_worker.py)
-    worker = FigureWorker(wiring.output.figures) if wiring.output.plots and not args.no_plots else None
-    figures: list[Path] = []
-    try:
-        result = run(wiring, out_dir, progress=not args.quiet and not args.json and sys.stderr.isatty(), say=say,
-                     verbose=args.verbose, isolate=args.isolate)
-        if worker is not None and result.steps > 0:
-            figures = worker.draw(result.csv, result.system, out_dir)
-    finally:
-        if worker is not None:
-            worker.close()
+    result, figures, results = execute(wiring, out_dir, plots=not args.no_plots, say=say, verbose=args.verbose,
+                                       isolate=args.isolate,
+                                       progress=not args.quiet and not args.json and sys.stderr.isatty())
     if args.json:
-        print_json({"status": result.status, "message": result.message, "steps": result.steps,
-                    "end_time": result.end_time, "wall_time": result.wall_time,
-                    "real_time_factor": result.real_time_factor, "results": result.csv,
-                    "metadata": sidecar(result.csv), "plots": figures, "warnings": result.warnings,
-                    "lateness": dataclasses.asdict(result.lateness) if result.lateness else None,
-                    "loops": dataclasses.asdict(result.loops) if result.loops else None,
-                    "coupling": dataclasses.asdict(result.coupling) if result.coupling else None})
-    if result.ok:
-        if not args.quiet and not args.json:
-            print(f"{result.status}: {result.steps} steps to t={result.end_time:g} s in {result.wall_time:.2f} s "
-                  f"({result.real_time_factor:.0f}x real time){'; ' + result.message if result.message else ''}")
-            for statistics in (result.lateness, result.loops, result.coupling):
-                if statistics is not None:
-                    print(statistics)
-            print(f"results: {result.csv}")
-            for figure in figures:
-                print(f"plot:    {figure}")
-        return EXIT_OK
+        print_json(_summary(result, figures, results))
+    if not result.ok:
+        return _failed(result)
+    if not args.quiet and not args.json:
+        _print_summary(result, figures, results)
+    return EXIT_OK
+
+
+def _summary(result: RunResult, figures: list[Path], results: Path) -> dict[str, Any]:
+    """--json's document."""
+    from ..results.metadata import sidecar
+
+    statistics = {name: dataclasses.asdict(value) if value else None
+                  for name, value in (("lateness", result.lateness), ("loops", result.loops),
+                                      ("coupling", result.coupling))}
+    return {"status": result.status, "message": result.message, "steps": result.steps, "end_time": result.end_time,
+            "wall_time": result.wall_time, "real_time_factor": result.real_time_factor, "results": results,
+            "metadata": sidecar(result.csv), "plots": figures, "warnings": result.warnings, **statistics}
+
+
+def _print_summary(result: RunResult, figures: list[Path], results: Path) -> None:
+    print(f"{result.status}: {result.steps} steps to t={result.end_time:g} s in {result.wall_time:.2f} s "
+          f"({result.real_time_factor:.0f}x real time){'; ' + result.message if result.message else ''}")
+    for statistics in (result.lateness, result.loops, result.coupling):
+        if statistics is not None:
+            print(statistics)
+    print(f"results: {results}")
+    for figure in figures:
+        print(f"plot:    {figure}")
+
+
+def _failed(result: RunResult) -> int:
+    """One line on stderr; the exit status of a failed or an interrupted run."""
     partial = (f"; results up to t={result.written_until:g} s in {result.csv}" if result.written_until is not None
                else f"; no row was written to {result.csv}" if os.path.lexists(result.csv) else "")
     what = result.message if result.status == "interrupted" else f"{result.status}: {result.message}"

@@ -5,7 +5,8 @@ from __future__ import annotations
 from lxml import etree
 
 from ..errors import did_you_mean
-from ..wiring import ALGORITHMS, EXCHANGES, INITIALIZATIONS, NAN_POLICIES, Event, Experiment, loop_problem
+from ..wiring import Event, Experiment, loop_problem
+from ..wiring_keys import ALGORITHMS, EXCHANGES, INITIALIZATIONS, NAN_POLICIES
 from .document import NS, Document, Part
 from .format import AUV, AUV_ANNOTATION, OSP_ANNOTATION, Value, parse_typed
 

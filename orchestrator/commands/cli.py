@@ -22,8 +22,8 @@ from ..exits import EXIT_BUG, EXIT_FAILED, EXIT_USAGE
 
 # One module per command, in the order --help lists them; each has register(subparsers, common)
 # adding a parser whose handler returns an exit status, and imports what it runs only when it runs.
-_COMMAND_MODULES = ("run", "info", "validate", "export_ssp", "env", "sweep", "cache", "crosscheck")
-_BUILT_IN = ("run", "info", "validate", "export-ssp", "env", "sweep", "cache", "crosscheck")
+_COMMAND_MODULES = ("run", "info", "validate", "export_ssp", "env", "sweep", "cache", "crosscheck", "schema")
+_BUILT_IN = ("run", "info", "validate", "export-ssp", "env", "sweep", "cache", "crosscheck", "schema")
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -99,7 +99,10 @@ _EXPECTED = {
 
 
 def read_table(path: Path, what: str, min_rows: int = 1) -> Table:
-    """Read a Cross-Check CSV; a UserError names the file and what is wrong."""
+    """Read a Cross-Check CSV, or a results file in MAT or Parquet (formats.py); a UserError names
+    the file and what is wrong."""
+    if path.suffix.lower() in (".mat", ".parquet"):
+        return _results_table(path, min_rows)
     rows = _rows(path, what)
     names = _header(path, rows)
     body = rows[1:]
@@ -135,6 +138,22 @@ def _time(path: Path, body: list[list[str]], min_rows: int) -> np.ndarray:
         rows_needed = "at least one row" if min_rows == 1 else f"at least {min_rows} rows"
         raise UserError(f"{path}: needs {rows_needed} with finite, non-decreasing time")
     return time
+
+
+def _results_table(path: Path, min_rows: int) -> Table:
+    """A MAT or Parquet results file as a Table: its cells as the text a CSV would hold."""
+    from .formats import read_results
+
+    frame = read_results(path)
+    time = frame.index.to_numpy(dtype=float)
+    if len(time) < min_rows or np.any(np.diff(time) < 0) or not np.all(np.isfinite(time)):
+        raise UserError(f"{path}: needs at least {min_rows} row(s) with finite, non-decreasing time")
+    names = [str(name) for name in frame.columns]
+    return Table(path, names, time, {name: [_cell(v) for v in frame[name]] for name in names})
+
+
+def _cell(value: Any) -> str:
+    return value if isinstance(value, str) else repr(value.item() if hasattr(value, "item") else value)
 
 
 def write_table(path: Path, time: np.ndarray, columns: Mapping[str, tuple[str, np.ndarray]]) -> None:

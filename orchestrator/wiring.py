@@ -177,7 +177,8 @@ def read_toml(path: Path, what: str) -> dict[str, Any]:
     source = str(path)
     problem = missing_file(path, what)
     if problem:
-        raise WiringError(printable(path), "", problem)
+        hint = "`auv-cosim examples DIR` copies the examples into DIR" if problem.startswith("no such") else ""
+        raise WiringError(printable(path), "", problem, hint)
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:

@@ -9,6 +9,7 @@ from typing import Any
 
 from auv_cosim.orchestrator.exits import EXIT_FAILED, EXIT_OK
 from auv_cosim.orchestrator.errors import UserError
+from auv_cosim.orchestrator.jsonout import json_option, print_json
 
 
 _OURS = ("AuvPlant", "AuvController", "AuvGuidance")  # what `auv-cosim build` makes, into fmus/
@@ -27,6 +28,7 @@ def register_build(sub: Any, common: argparse.ArgumentParser) -> None:
     build.add_argument("names", nargs="*", metavar="NAME",
                        help="model identifiers, or FILE.py:CLASS for your own CoreSlave class (default: ours)")
     build.add_argument("--out", type=Path, default=Path("fmus"), help="destination folder (default: fmus/)")
+    json_option(build, "each FMU and its validation problems")
     build.set_defaults(handler=_build)
 
 
@@ -47,14 +49,15 @@ def _build(args: argparse.Namespace) -> int:
             paths.append(build_class(Path(file), load_class(Path(file), name), args.out))
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    status = EXIT_OK
-    for path in paths:
-        problems = validate_fmu(str(path))
-        print(f"{path}  ({'valid' if not problems else f'{len(problems)} validation problem(s)'})")
+    checked = {path: validate_fmu(str(path)) for path in paths}
+    if args.json:
+        print_json({"fmus": [{"path": path, "problems": problems} for path, problems in checked.items()]})
+    for path, problems in checked.items() if not args.json else ():
+        if not args.quiet or problems:  # -q: only the problems
+            print(f"{path}  ({'valid' if not problems else f'{len(problems)} validation problem(s)'})")
         for problem in problems:
             print(f"  - {problem}")
-            status = EXIT_FAILED
-    return status
+    return EXIT_FAILED if any(checked.values()) else EXIT_OK
 
 
 def register_examples(sub: Any, common: argparse.ArgumentParser) -> None:
@@ -64,6 +67,7 @@ def register_examples(sub: Any, common: argparse.ArgumentParser) -> None:
                                           "sources on first need and cached), so that `auv-cosim run "
                                           "examples/docking.toml` works from DIR after any install.")
     examples.add_argument("dir", type=Path, metavar="DIR", help="destination folder (created; files are overwritten)")
+    json_option(examples, "the folders written")
     examples.set_defaults(handler=_examples)
 
 
@@ -71,6 +75,11 @@ def _examples(args: argparse.Namespace) -> int:
     from .bundled import materialize
 
     examples = materialize(args.dir)
+    if args.json:
+        print_json({"examples": examples, "fmus": args.dir / "fmus"})
+        return EXIT_OK
+    if args.quiet:
+        return EXIT_OK
     print(f"examples: {examples}")
     print(f"fmus:     {args.dir / 'fmus'}")
     print(f"try:      cd {args.dir} && auv-cosim run examples/docking.toml")

@@ -201,6 +201,8 @@ def _check(args: argparse.Namespace) -> int:
         print_json({"fmu": report.fmu, "role": report.role, "guessed": report.guessed, "conforms": report.conforms,
                     "validation": report.validation, "errors": report.errors, "notes": report.notes})
         return EXIT_OK if report.conforms else EXIT_FAILED
+    if args.quiet:  # the exit status says whether it conforms
+        return EXIT_OK if report.conforms else EXIT_FAILED
     how = "guessed from its variables; use --role to choose" if report.guessed else "as given"
     print(f"{report.fmu}: checked as a {report.role} ({how})")
     if report.validation:

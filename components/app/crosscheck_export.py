@@ -122,11 +122,17 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
     parser.add_argument("dir", type=Path, metavar="DIR", help="the tree's root (created)")
     parser.add_argument("--fmus", type=Path, metavar="DIR",
                         help="take the FMUs from here (default: built from the installed sources, cached)")
+    parser.add_argument("--json", action="store_true", help="print the model folders written as one JSON document")
     parser.set_defaults(handler=_export)
 
 
 def _export(args: argparse.Namespace) -> int:
-    for folder in export(args.dir, args.fmus):
-        print(folder)
-    print(f"check with: auv-cosim crosscheck {args.dir}")
+    folders = export(args.dir, args.fmus)
+    if args.json:
+        from auv_cosim.orchestrator.jsonout import print_json
+
+        print_json({"models": folders})
+    elif not args.quiet:
+        print("\n".join(str(folder) for folder in folders))
+        print(f"check with: auv-cosim crosscheck {args.dir}")
     return EXIT_OK

@@ -34,6 +34,7 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
     report.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: one per core)")
     report.add_argument("--runs", type=Path, metavar="DIR",
                         help="where the campaigns' per-case results go (default: OUTDIR/campaigns)")
+    report.add_argument("--json", action="store_true", help="print the summary's path as one JSON document")
     report.set_defaults(handler=_report)
 
 
@@ -46,8 +47,14 @@ WIDE_NODES = "wide nodes (ours)"
 
 def _report(args: argparse.Namespace) -> int:
     say = (lambda text: None) if args.quiet else (lambda text: print(text, file=sys.stderr))
-    summary = build_report(args.out, args.workers, args.runs, say=say, progress=not args.quiet and sys.stderr.isatty())
-    print(f"report: {summary}")
+    summary = build_report(args.out, args.workers, args.runs, say=say,
+                           progress=not args.quiet and not args.json and sys.stderr.isatty())
+    if args.json:
+        from auv_cosim.orchestrator.jsonout import print_json
+
+        print_json({"summary": summary})
+    elif not args.quiet:
+        print(f"report: {summary}")
     return 0
 
 

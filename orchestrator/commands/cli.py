@@ -121,7 +121,8 @@ def _parser(argv: list[str]) -> argparse.ArgumentParser:
     parser = _Parser(
         prog="auv-cosim",
         description="FMI 2.0 co-simulation of AUV guidance, control and vehicle dynamics.",
-        epilog="Start with: auv-cosim build && auv-cosim run examples/docking.toml",
+        epilog="Start with: auv-cosim examples DIR && cd DIR && auv-cosim run examples/docking.toml "
+               "(auv-cosim examples copies the examples and our FMUs into DIR)",
     )
     parser.add_argument("--version", action="version", version=f"auv-cosim {__version__}")
     _global_options(parser, argparse.SUPPRESS)

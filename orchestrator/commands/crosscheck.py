@@ -37,6 +37,6 @@ def _crosscheck(args: argparse.Namespace) -> int:
     outcomes = run_tree(args.tree, results, args.platform or platform(), args.exchange, args.timeout)
     if args.json:
         print_json([asdict(o) for o in outcomes])
-    else:
+    elif not args.quiet:
         print("\n".join(summary_table(outcomes)))
     return EXIT_OK if all(o.verdict == "passed" for o in outcomes) else EXIT_FAILED

@@ -65,6 +65,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
                     "installation. Use: eval \"$(auv-cosim env)\" before starting the host.")
     parser.add_argument("--format", choices=("sh", "env"), default="sh",
                         help="sh: export lines for a POSIX shell (default); env: NAME=VALUE lines")
+    parser.add_argument("--json", action="store_true", help="print the variables as one JSON object on stdout")
     parser.set_defaults(handler=_env)
 
 
@@ -72,6 +73,11 @@ def _env(args: argparse.Namespace) -> int:
     from ..exits import EXIT_OK
 
     variables = host_environment().variables()
+    if args.json:
+        from ..jsonout import print_json
+
+        print_json(variables)
+        return EXIT_OK
     if args.format == "env":
         for name, value in variables.items():
             print(f"{name}={value}")

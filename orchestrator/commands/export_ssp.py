@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from ..exits import EXIT_OK
+from ..jsonout import json_option, print_json
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -18,6 +19,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     parser.add_argument("wiring", type=Path, help="wiring file (.toml)")
     parser.add_argument("-o", "--out", type=Path, metavar="SSP",
                         help="archive to write (default: <wiring name>.ssp in the current folder)")
+    json_option(parser, "the archive and its system")
     parser.set_defaults(handler=_export)
 
 
@@ -27,6 +29,12 @@ def _export(args: argparse.Namespace) -> int:
 
     wiring = load_wiring(args.wiring)
     path = export_ssp(wiring, args.out or Path(f"{args.wiring.stem}.ssp"))
+    if args.json:
+        print_json({"ssp": path, "components": {c.name: c.fmu.name for c in wiring.components.values()},
+                    "connections": len(wiring.connections)})
+        return EXIT_OK
+    if args.quiet:
+        return EXIT_OK
     components = ", ".join(f"{c.name} ({c.fmu.name})" for c in wiring.components.values())
     print(f"{path}: {len(wiring.components)} component(s): {components}; {len(wiring.connections)} connection(s)")
     print(f"run it with: auv-cosim run {path}")

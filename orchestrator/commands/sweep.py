@@ -46,7 +46,7 @@ def _sweep(args: argparse.Namespace) -> int:
     campaign = load_campaign(args.campaign)
     out_dir = args.out or Path("out") / campaign.name
     if args.dry_run:
-        return _list_cases(campaign, out_dir)
+        return _list_cases(campaign, out_dir, args.json)
     say = (lambda text: None) if args.quiet else (lambda text: print(text, file=sys.stderr))
     result = run_campaign(campaign, out_dir, workers=args.workers, scheduler=args.scheduler, serial=args.serial,
                           reuse=not args.fresh_instances, plot=not args.no_plots, progress=not args.quiet and not args.json and sys.stderr.isatty(), say=say)
@@ -68,16 +68,21 @@ def _sweep(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _list_cases(campaign: Any, out_dir: Path) -> int:
+def _list_cases(campaign: Any, out_dir: Path, as_json: bool) -> int:
     from ..exits import EXIT_OK
+    from ..jsonout import print_json
     from ..campaign.case import CaseTask, finished_record
 
-    done = 0
+    cases = []
     for case in campaign.cases:
         finished = finished_record(CaseTask(campaign.wiring, case, campaign.metrics, out_dir / "cases" / case.id))
-        done += finished is not None
-        state = "done" if finished is not None else "to run"
-        settings = " ".join(f"{key}={value}" for key, value in case.settings.items())
-        print(f"{case.id}  {case.name}  [{state}]  {settings}")
+        cases.append({"id": case.id, "name": case.name, "done": finished is not None, "settings": case.settings})
+    done = sum(case["done"] for case in cases)
+    if as_json:
+        print_json({"out": out_dir, "cases": cases, "done": done, "to_run": len(cases) - done})
+        return EXIT_OK
+    for case in cases:
+        settings = " ".join(f"{key}={value}" for key, value in case["settings"].items())
+        print(f"{case['id']}  {case['name']}  [{'done' if case['done'] else 'to run'}]  {settings}")
     print(f"{len(campaign.cases)} cases: {done} done in {out_dir}, {len(campaign.cases) - done} to run")
     return EXIT_OK

@@ -46,6 +46,6 @@ def _validate(args: argparse.Namespace) -> int:
                     "stopped_at": report.stopped.time if report.stopped else None,
                     "other_exchange_passes": report.other_exchange_passes,
                     "signals": [dataclasses.asdict(c) for c in report.checks], "plots": report.plots})
-    else:
+    elif not args.quiet:  # the exit status says whether it passed
         print("\n".join(format_report(report, args.reference)))
     return EXIT_OK if report.passed else EXIT_FAILED

@@ -34,7 +34,8 @@ def test_user_error_is_one_line_without_traceback_and_debug_shows_it(tmp_path):
 def test_missing_wiring_file(tmp_path):
     done = run_cli("run", str(tmp_path / "nope.toml"))
     assert done.returncode == 2
-    assert done.stderr.strip() == f"auv-cosim: error: {tmp_path / 'nope.toml'}: no such wiring file"
+    assert done.stderr.strip() == (f"auv-cosim: error: {tmp_path / 'nope.toml'}: no such wiring file "
+                                   "(`auv-cosim examples DIR` copies the examples into DIR)")
 
 
 def test_info_lists_variables_with_causality_units_and_dependencies(test_fmus):

@@ -6,8 +6,10 @@ Every fenced block of shell in README.md and docs/*.md is one of:
 * ```console: a session; each `$ command` runs there and its output must be the
   lines that follow it, where `...` stands for any text within a line, and a
   line of only `...` for any number of lines;
-* ```sh illustrative or ```console illustrative: shown, not run (a cluster
-  address, a host program of the reader's, a 5-minute report).
+* ```python: the page's Python blocks, in order, as one script run there;
+  it must exit 0;
+* ```sh illustrative, ```console illustrative or ```python illustrative: shown,
+  not run (a cluster address, a host program of the reader's, a 5-minute report).
 The README's first block is the quickstart that .ci/run itself runs.
 """
 
@@ -26,6 +28,7 @@ from tests.support import ROOT
 
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 RUN = ("sh", "console")
+PYTHON = "python"
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,7 @@ def fenced_blocks(path: Path) -> list[Block]:
 ALL = [block for path in DOCS for block in fenced_blocks(path)]
 QUICKSTART = next(b for b in ALL if b.file.name == "README.md" and b.kind == "sh")
 RUNNABLE = [b for b in ALL if b.kind in RUN and not b.illustrative and b is not QUICKSTART]
+PYTHON_PAGES = sorted({b.file for b in ALL if b.kind == PYTHON and not b.illustrative})
 
 
 def test_every_shell_block_says_whether_it_runs():
@@ -116,6 +120,15 @@ def test_the_documented_commands_run_as_written(block, workdir):
         done = _bash(command, work, env)
         actual = done.stdout.splitlines()
         assert matches(expected, actual), f"{block}: `{command}` printed:\n" + "\n".join(actual)
+
+
+@pytest.mark.parametrize("page", PYTHON_PAGES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_the_documented_python_runs_as_written(page, workdir):
+    work, env = workdir
+    script = "\n\n".join(b.text for b in fenced_blocks(page) if b.kind == PYTHON and not b.illustrative)
+    done = subprocess.run([sys.executable, "-c", script], cwd=work, env={**env, "MPLBACKEND": "Agg"},
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=900)
+    assert done.returncode == 0, f"{page.relative_to(ROOT)}: {done.stdout.strip()[-1500:]}"
 
 
 def test_the_wildcards_match_what_they_say():

@@ -3,6 +3,7 @@ nothing may depend on the repository's layout (docs/packaging.md)."""
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -67,3 +68,11 @@ def test_build_examples_run_and_validate_work_from_an_empty_folder(installed, tm
                    "--reference", str(case / "AuvPlant_ref.csv"), cwd=work)
     assert checked.returncode == 0, checked.stdout + checked.stderr
     assert "PASS" in checked.stdout
+
+    schema = work / "examples" / "wiring.schema.json"  # beside the examples, for an editor's #:schema line
+    assert json.loads(schema.read_text()) == json.loads(_cli(installed, "schema", cwd=work).stdout)
+    api = ("import auv_cosim; r = auv_cosim.simulate('examples/turning_circle.toml', stop=1.0, output='out/api'); "
+           "print(r.status, len(r.df), r.units['plant.u'])")
+    from_python = subprocess.run([str(installed / "bin" / "python"), "-c", api], capture_output=True, text=True,
+                                 cwd=work, timeout=300)
+    assert from_python.stdout.split() == ["completed", "21", "m/s"], from_python.stderr

@@ -18,7 +18,6 @@ from typing import Any
 
 from . import plugins
 from .errors import WiringError, did_you_mean, missing_file, printable
-
 from .wiring_keys import (ARROW_PATTERN, COMPONENT, CONNECTION, EVENT, EXPERIMENT, FMI_INTEGER, NAME_PATTERN, OUTPUT,
                           REFERENCE_PATTERN, SETTINGS, SOURCE, Coupling, ExchangeKind, Initialization, Key,
                           MasterAlgorithm, NanPolicy)
@@ -426,11 +425,13 @@ def _relaxation(r: TableReader, key: str, value: Any) -> str | float:
 
 def loop_problem(tolerance: float, relaxation: str | float) -> tuple[str, str, str] | None:
     """(setting, problem, hint) of an algebraic-loop setting out of range: wiring files and SSP share it."""
-    if not 0 < tolerance < 1:
-        return "loop_tolerance", f"must be > 0 and < 1, got {tolerance:g}", "e.g. 1e-10"
-    if not isinstance(relaxation, str) and not 0 < relaxation < 2:
-        return ("loop_relaxation", f"a constant relaxation must be > 0 and < 2, got {relaxation:g}",
-                '"aitken" adapts it; 1 is plain iteration')
+    bounds = EXPERIMENT["loop_tolerance"]
+    if not bounds.above < tolerance < bounds.below:
+        return "loop_tolerance", f"must be > {bounds.above:g} and < {bounds.below:g}, got {tolerance:g}", "e.g. 1e-10"
+    bounds = EXPERIMENT["loop_relaxation"]
+    if not isinstance(relaxation, str) and not bounds.above < relaxation < bounds.below:
+        return ("loop_relaxation", f"a constant relaxation must be > {bounds.above:g} and < {bounds.below:g}, "
+                f"got {relaxation:g}", '"aitken" adapts it; 1 is plain iteration')
     return None
 
 

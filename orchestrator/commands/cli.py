@@ -22,8 +22,8 @@ from ..exits import EXIT_BUG, EXIT_FAILED, EXIT_USAGE
 
 # One module per command, in the order --help lists them; each has register(subparsers, common)
 # adding a parser whose handler returns an exit status, and imports what it runs only when it runs.
-_COMMAND_MODULES = ("run", "info", "validate", "export_ssp", "env", "sweep", "cache", "crosscheck")
-_BUILT_IN = ("run", "info", "validate", "export-ssp", "env", "sweep", "cache", "crosscheck")
+_COMMAND_MODULES = ("run", "info", "validate", "export_ssp", "env", "sweep", "cache", "crosscheck", "schema")
+_BUILT_IN = ("run", "info", "validate", "export-ssp", "env", "sweep", "cache", "crosscheck", "schema")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -121,7 +121,8 @@ def _parser(argv: list[str]) -> argparse.ArgumentParser:
     parser = _Parser(
         prog="auv-cosim",
         description="FMI 2.0 co-simulation of AUV guidance, control and vehicle dynamics.",
-        epilog="Start with: auv-cosim build && auv-cosim run examples/docking.toml",
+        epilog="Start with: auv-cosim examples DIR && cd DIR && auv-cosim run examples/docking.toml "
+               "(auv-cosim examples copies the examples and our FMUs into DIR)",
     )
     parser.add_argument("--version", action="version", version=f"auv-cosim {__version__}")
     _global_options(parser, argparse.SUPPRESS)

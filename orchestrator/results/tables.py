@@ -95,22 +95,39 @@ _EXPECTED = {
 
 def read_table(path: Path, what: str, min_rows: int = 1) -> Table:
     """Read a Cross-Check CSV; a UserError names the file and what is wrong."""
+    rows = _rows(path, what)
+    names = _header(path, rows)
+    body = rows[1:]
+    for number, row in enumerate(body, start=2):
+        if len(row) != len(names) + 1:
+            raise UserError(f"{path}: row {number} has {len(row)} cells, the header {len(names) + 1}")
+    time = _time(path, body, min_rows)
+    return Table(path, names, time, {name: [row[i + 1] for row in body] for i, name in enumerate(names)})
+
+
+def _rows(path: Path, what: str) -> list[list[str]]:
+    """The file's non-blank rows."""
     if not path.is_file():
         raise UserError(f"{path}: no such {what} file")
     try:
         with path.open(newline="") as f:
-            rows = [row for row in csv.reader(f) if row and any(cell.strip() for cell in row)]
+            return [row for row in csv.reader(f) if row and any(cell.strip() for cell in row)]
     except (OSError, UnicodeDecodeError, csv.Error) as exc:
         raise UserError(f"{path}: not a Cross-Check CSV (header \"time\",names...; one row per time): {exc}") from None
+
+
+def _header(path: Path, rows: list[list[str]]) -> list[str]:
+    """The column names after "time", each once."""
     if not rows or rows[0][0].strip() != "time":
         raise UserError(f"{path}: the first column must be \"time\"")
     names = [n.strip() for n in rows[0][1:]]
     if len(set(names)) < len(names):
         raise UserError(f"{path}: a column is given twice: {sorted(n for n in names if names.count(n) > 1)[0]!r}")
-    body = rows[1:]
-    for number, row in enumerate(body, start=2):
-        if len(row) != len(names) + 1:
-            raise UserError(f"{path}: row {number} has {len(row)} cells, the header {len(names) + 1}")
+    return names
+
+
+def _time(path: Path, body: list[list[str]], min_rows: int) -> np.ndarray:
+    """The time column: at least min_rows, finite and non-decreasing."""
     try:
         time = np.array([float(row[0]) for row in body])
     except ValueError as exc:
@@ -118,7 +135,7 @@ def read_table(path: Path, what: str, min_rows: int = 1) -> Table:
     if len(time) < min_rows or np.any(np.diff(time) < 0) or not np.all(np.isfinite(time)):
         rows_needed = "at least one row" if min_rows == 1 else f"at least {min_rows} rows"
         raise UserError(f"{path}: needs {rows_needed} with finite, non-decreasing time")
-    return Table(path, names, time, {name: [row[i + 1] for row in body] for i, name in enumerate(names)})
+    return time
 
 
 def write_table(path: Path, time: np.ndarray, columns: Mapping[str, tuple[str, np.ndarray]]) -> None:

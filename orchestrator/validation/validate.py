@@ -116,51 +116,73 @@ def simulate(info: FmuInfo, inputs: Table | None, names: list[str], start: float
         said[:] = [text]
 
     make = Instance if call_timeout is None else partial(IsolatedInstance, call_timeout=call_timeout)
-    instance = make(info.model_name, info, extract_fmu(info.path), log, in_vars, out_vars)
-    columns = [(buf.values, i, inputs.column(info.variables[name]), _held(info.variables[name]))
-               for buf in instance.inputs.values() for i, name in enumerate(buf.names)] if inputs else []
-    where = {name: (buf.values, i) for buf in instance.outputs.values() for i, name in enumerate(buf.names)}
-    steps = max(0, round((stop - start) / step))
-    times: list[float] = []
-    rows: list[list[object]] = []
-
-    def set_inputs(t: float) -> None:
-        for values, i, column, held in columns:
-            values[i] = input_at(inputs.time, column, t, held)
-        instance.push_inputs()
-
-    def record(t: float) -> None:
-        instance.pull_outputs()
-        times.append(t)
-        rows.append([where[n][0][where[n][1]] for n in names])
-
-    stopped = None
+    recorder = _Recorder(make(info.model_name, info, extract_fmu(info.path), log, in_vars, out_vars),
+                         info, inputs, names)
     try:
-        instance.setup(start, stop)
-        if columns:
-            set_inputs(start)
-        instance.exit_initialization()
-        for k in range(steps + 1):
-            t = start + k * step
-            if columns and (exchange == "consistent" or k < steps):
-                set_inputs(t)
-            if exchange == "consistent" or k == 0:
-                record(t)
-            if k == steps:
-                break
-            if instance.do_step(t, step) == 2:
-                last = instance.last_successful_time()
-                stopped = Stop(t if last is None else last, said[0] if said else "")
-                if last is not None and last > t + 1e-9 * max(1.0, abs(t)):
-                    record(last)  # the outputs at the last successful time
-                break
-            if exchange == "delayed":
-                record(start + (k + 1) * step)
+        stopped = _steps(recorder, start, stop, step, exchange, said)
     finally:
-        instance.close()
-    table = np.array(rows, dtype=object).reshape(len(rows), len(names))
-    return Result(np.array(times), {n: _typed(table[:, j], info.variables[n]) for j, n in enumerate(names)},
-                  stopped)
+        recorder.instance.close()
+    return recorder.result(info, stopped)
+
+
+class _Recorder:
+    """One instance's inputs set from the table and its outputs recorded row by row."""
+
+    def __init__(self, instance: Instance | IsolatedInstance, info: FmuInfo, inputs: Table | None,
+                 names: list[str]) -> None:
+        self.instance, self.inputs, self.names = instance, inputs, names
+        self.columns = [(buf.values, i, inputs.column(info.variables[name]), _held(info.variables[name]))
+                        for buf in instance.inputs.values() for i, name in enumerate(buf.names)] if inputs else []
+        self.where = {name: (buf.values, i) for buf in instance.outputs.values() for i, name in enumerate(buf.names)}
+        self.times: list[float] = []
+        self.rows: list[list[object]] = []
+
+    def set_inputs(self, t: float) -> None:
+        for values, i, column, held in self.columns:
+            values[i] = input_at(self.inputs.time, column, t, held)
+        self.instance.push_inputs()
+
+    def record(self, t: float) -> None:
+        self.instance.pull_outputs()
+        self.times.append(t)
+        self.rows.append([self.where[n][0][self.where[n][1]] for n in self.names])
+
+    def result(self, info: FmuInfo, stopped: Stop | None) -> Result:
+        table = np.array(self.rows, dtype=object).reshape(len(self.rows), len(self.names))
+        return Result(np.array(self.times),
+                      {n: _typed(table[:, j], info.variables[n]) for j, n in enumerate(self.names)}, stopped)
+
+
+def _steps(run: _Recorder, start: float, stop: float, step: float, exchange: str, said: list[str]) -> Stop | None:
+    """Initialise, then step to the stop time under the exchange; where the FMU stopped, if it asked to."""
+    instance = run.instance
+    steps = max(0, round((stop - start) / step))
+    consistent = exchange == "consistent"
+    instance.setup(start, stop)
+    if run.columns:
+        run.set_inputs(start)
+    instance.exit_initialization()
+    for k in range(steps + 1):
+        t = start + k * step
+        if run.columns and (consistent or k < steps):
+            run.set_inputs(t)
+        if consistent or k == 0:
+            run.record(t)
+        if k == steps:
+            break
+        if instance.do_step(t, step) == 2:
+            return _stopped(run, t, said)
+        if not consistent:
+            run.record(start + (k + 1) * step)
+    return None
+
+
+def _stopped(run: _Recorder, t: float, said: list[str]) -> Stop:
+    """The FMU asked to terminate in the step from t: its last successful time, with its outputs there."""
+    last = run.instance.last_successful_time()
+    if last is not None and last > t + 1e-9 * max(1.0, abs(t)):
+        run.record(last)
+    return Stop(t if last is None else last, said[0] if said else "")
 
 
 def _typed(values: np.ndarray, variable: Variable) -> np.ndarray:
@@ -205,28 +227,12 @@ def validate(fmu: Path, inputs_csv: Path | None, reference_csv: Path, options: P
     inputs = read_table(inputs_csv, "input") if inputs_csv is not None else None
     reference = read_table(reference_csv, "reference", min_rows=2)
     opts = read_options(options, reference)
-    known = info.variables
-    for name in inputs.names if inputs else ():
-        if name not in known or known[name].causality != "input":
-            raise UserError(f"{inputs_csv}: column {name!r} is not an input of {fmu.name}"
-                            f" (its inputs: {', '.join(info.names('input')) or 'none'})")
-    names = reference.names
-    missing = [n for n in names if n not in known]
-    if missing:
-        raise UserError(f"{reference_csv}: {fmu.name} has no variable {missing[0]!r}")
-    for table in (t for t in (inputs, reference) if t is not None):
-        for name in table.names:
-            table.column(known[name])  # every cell readable, before the FMU runs
+    _check_tables(info, fmu, inputs, reference)
     opts = {**opts, "StepSize": experiment_step(opts)}  # the step that runs, for a StepSize of 0 too
-    start, stop, step = opts["StartTime"], opts["StopTime"], opts["StepSize"]
+    known, names = info.variables, reference.names
 
     def run(convention: str) -> tuple[Result, list[tuple[SignalCheck, tuple | None]]]:
-        try:
-            result = simulate(info, inputs, names, start, stop, step, convention, call_timeout)
-        except SimulationError as exc:
-            raise SimulationFailed(f"{fmu}: simulation failed: {exc}") from None
-        until = result.stopped.time if result.stopped else None
-        return result, [check_signal(known[n], result.time, result.columns[n], reference, until) for n in names]
+        return _run(info, fmu, inputs, reference, opts, convention, call_timeout)
 
     result, compared = run(exchange)
     report = ValidationReport(fmu, [c for c, _ in compared], opts, exchange, result, {n: known[n] for n in names},
@@ -240,6 +246,36 @@ def validate(fmu: Path, inputs_csv: Path | None, reference_csv: Path, options: P
     if failing and plot_dir is not None:
         report.plots = _plot_failures(failing, plot_dir, fmu.stem)
     return report
+
+
+def _check_tables(info: FmuInfo, fmu: Path, inputs: Table | None, reference: Table) -> None:
+    """Every input column an input of the FMU, every reference column a variable, every cell readable,
+    before the FMU runs."""
+    known = info.variables
+    for name in inputs.names if inputs else ():
+        if name not in known or known[name].causality != "input":
+            raise UserError(f"{inputs.path}: column {name!r} is not an input of {fmu.name}"
+                            f" (its inputs: {', '.join(info.names('input')) or 'none'})")
+    missing = [n for n in reference.names if n not in known]
+    if missing:
+        raise UserError(f"{reference.path}: {fmu.name} has no variable {missing[0]!r}")
+    for table in (t for t in (inputs, reference) if t is not None):
+        for name in table.names:
+            table.column(known[name])
+
+
+def _run(info: FmuInfo, fmu: Path, inputs: Table | None, reference: Table, opts: dict[str, float],
+         convention: str, call_timeout: float | None) -> tuple[Result, list[tuple[SignalCheck, tuple | None]]]:
+    """One run under a convention, and each reference signal checked against it."""
+    names = reference.names
+    try:
+        result = simulate(info, inputs, names, opts["StartTime"], opts["StopTime"], opts["StepSize"], convention,
+                          call_timeout)
+    except SimulationError as exc:
+        raise SimulationFailed(f"{fmu}: simulation failed: {exc}") from None
+    until = result.stopped.time if result.stopped else None
+    return result, [check_signal(info.variables[n], result.time, result.columns[n], reference, until)
+                    for n in names]
 
 
 def format_report(report: ValidationReport, reference: Path) -> list[str]:

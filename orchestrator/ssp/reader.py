@@ -18,6 +18,7 @@ from pathlib import Path
 from lxml import etree
 
 from ..errors import UserError, WiringError, did_you_mean, with_article
+from ..slaves.archive import safe_extract
 from ..slaves.description import Variable, read_fmu
 from ..wiring import Component, Output, Wiring
 from .connections import read_connections
@@ -50,9 +51,9 @@ def _unpack(path: Path, workdir: Path) -> Path:
             if SSD_NAME not in archive.namelist():
                 raise WiringError(str(path), "", f"no {SSD_NAME} at the top of the archive",
                                   "an .ssp is a zip file with SystemStructure.ssd at its root")
-            archive.extractall(workdir)  # zipfile drops absolute paths and '..' from member names
     except zipfile.BadZipFile as exc:
         raise WiringError(str(path), "", f"not an SSP archive (a zip file): {exc}") from None
+    safe_extract(path, workdir)  # bounded, member names checked (slaves/archive.py)
     return workdir / SSD_NAME
 
 

@@ -27,6 +27,7 @@ RECORD = "case.json"
 OK = ("completed", "stopped")  # stopped: by stop_when, e.g. at the dock, or by an FMU
 FINISHED = (*OK, "failed")  # a lost case (its worker died twice) is run again by the next sweep
 NOT_RUN = "not run"  # in the partial summary of an interrupted sweep
+MAX_RECORD = 1 << 24  # bytes of a case.json: its record and settings take a few kB
 
 
 @dataclass(frozen=True)
@@ -97,25 +98,93 @@ def close_worker_pool() -> None:
 
 
 def remeasure(task: CaseTask, record: CaseRecord) -> CaseRecord:
-    """The record with the metrics the campaign asks for now, from the case's stored results."""
+    """The record with the metrics the campaign asks for now, from the case's stored results;
+    DamagedCase if they cannot be read."""
     if record.ok:
         system = prepare(with_overrides(task.wiring, settings=task.case.overrides, origins=task.case.origins))
-        record.metrics = _measure(task.case_dir / "results.csv", system, task.metrics)
+        csv = task.case_dir / "results.csv"
+        try:
+            record.metrics = _measure(csv, system, task.metrics)
+        except (ValueError, KeyError, UnicodeDecodeError) as exc:  # pandas' ParserError is a ValueError
+            raise DamagedCase(f"{csv}: unreadable ({one_line(str(exc))[:120]})") from None
     save_record(task, record)
     return record
 
 
+class DamagedCase(Exception):
+    """A stored case that cannot be believed: its case.json or results.csv is cut, binary or incomplete.
+    Its text says what is wrong, in one line; the runner runs the case again."""
+
+
 def finished_record(task: CaseTask) -> tuple[CaseRecord, bool] | None:
     """The record of an earlier sweep's run of this very case, and whether its metrics are the ones
-    asked for now; None if the case has yet to run."""
+    asked for now; None if the case has yet to run; DamagedCase if what is stored cannot be believed."""
     path = task.case_dir / RECORD
     if not path.is_file():
         return None
-    stored = json.loads(path.read_text(encoding="utf-8"))
-    record = CaseRecord(**stored["record"])
+    stored = _stored(path)
+    record = _record(path, stored["record"], task.case.id)
     if record.status not in FINISHED:
         return None
+    if record.ok:
+        _check_results(task.case_dir / "results.csv", record.end_time)
     return record, stored["metrics_spec"] == task.metrics.as_dict()
+
+
+def _stored(path: Path) -> dict[str, Any]:
+    """case.json as written by save_record: a JSON object with the record and the metrics asked for."""
+    try:
+        if path.stat().st_size > MAX_RECORD:
+            raise DamagedCase(f"{path}: {path.stat().st_size} bytes, more than a sweep writes ({MAX_RECORD})")
+        stored = json.loads(path.read_bytes().decode("utf-8"))
+    except (UnicodeDecodeError, ValueError, RecursionError) as exc:
+        raise DamagedCase(f"{path}: not the JSON that a sweep writes ({one_line(str(exc))[:120]})") from None
+    except OSError as exc:
+        raise DamagedCase(f"{path}: unreadable ({exc.strerror or exc})") from None
+    if not isinstance(stored, dict) or not isinstance(stored.get("record"), dict) or "metrics_spec" not in stored:
+        raise DamagedCase(f"{path}: no record and metrics_spec in it")
+    return stored
+
+
+_FIELD_TYPES = {"case_id": str, "status": str, "message": str, "error": str, "steps": int, "end_time": float,
+                "wall_time": float, "attempts": int, "metrics": dict}
+
+
+def _record(path: Path, fields: dict[str, Any], case_id: str) -> CaseRecord:
+    """The stored record, each field of its type, and of this case."""
+    if set(fields) != set(_FIELD_TYPES):
+        wrong = sorted(set(fields) ^ set(_FIELD_TYPES))[0]
+        raise DamagedCase(f"{path}: its record {'lacks' if wrong in _FIELD_TYPES else 'has an unknown'} key {wrong!r}")
+    for key, kind in _FIELD_TYPES.items():
+        value = fields[key]
+        number = kind is float and isinstance(value, (int, float))
+        if isinstance(value, bool) or not (number or isinstance(value, kind)):
+            raise DamagedCase(f"{path}: record.{key} is not {'a number' if kind is float else kind.__name__}")
+    if not all(isinstance(k, str) and isinstance(v, (int, float)) and not isinstance(v, bool)
+               for k, v in fields["metrics"].items()):
+        raise DamagedCase(f"{path}: record.metrics is not a table of numbers")
+    if fields["case_id"] != case_id:
+        raise DamagedCase(f"{path}: the record of case {fields['case_id'][:20]!r}, not of {case_id!r}")
+    return CaseRecord(**fields)
+
+
+def _check_results(csv: Path, end_time: float) -> None:
+    """results.csv whole: its last row, complete, at the recorded end time."""
+    try:
+        with csv.open("rb") as f:
+            f.seek(max(0, f.seek(0, os.SEEK_END) - 65536))
+            tail = f.read()
+    except OSError as exc:
+        raise DamagedCase(f"{csv}: missing or unreadable ({exc.strerror or exc}), though its case completed") from None
+    lines = tail.split(b"\n")
+    if len(lines) < 3 or lines[-1]:
+        raise DamagedCase(f"{csv}: cut short: no complete row after the header")
+    try:
+        last = float(lines[-2].split(b",", 1)[0])
+    except ValueError:
+        raise DamagedCase(f"{csv}: its last row does not start with a time") from None
+    if not abs(last - end_time) <= 1e-9 * max(1.0, abs(end_time)):
+        raise DamagedCase(f"{csv}: ends at t={last:g} s, before the case's recorded end t={end_time:g} s")
 
 
 def save_record(task: CaseTask, record: CaseRecord) -> None:

@@ -17,8 +17,10 @@ from __future__ import annotations
 
 import logging
 import os
+import signal
 import socket
 import sys
+import tempfile
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -28,7 +30,9 @@ from typing import Any
 
 from ..errors import UserError
 from ..core.pool import InstancePool
-from .case import NOT_RUN, OK, CaseRecord, CaseTask, finished_record, remeasure, run_case, run_pooled_case
+from ..core.stopping import describe
+from ..paths import inside
+from .case import NOT_RUN, OK, CaseRecord, CaseTask, DamagedCase, finished_record, remeasure, run_case, run_pooled_case
 from .spec import Campaign
 from .summary import plot_summary, summary_frame
 
@@ -55,7 +59,12 @@ class CampaignResult:
 
 
 class SweepInterrupted(KeyboardInterrupt):
-    """Ctrl-C during a sweep, after the partial summary was written; its text says how to resume."""
+    """A stop signal during a sweep, after the partial summary was written; its text says how to resume,
+    its signum which signal it was (the exit status is 128 + signum)."""
+
+    def __init__(self, text: str, signum: int) -> None:
+        super().__init__(text)
+        self.signum = signum
 
 
 def run_campaign(campaign: Campaign, out_dir: Path, workers: int | None = None, scheduler: str | None = None,
@@ -63,58 +72,82 @@ def run_campaign(campaign: Campaign, out_dir: Path, workers: int | None = None, 
                  reuse: bool = True, plot: bool = True) -> CampaignResult:
     """Run every case not finished by an earlier sweep into out_dir and write summary.csv and, if `plot`,
     summary.png; `reuse` runs each worker's cases on the same FMU instances, reset between cases."""
+    _check_where(workers, scheduler, serial)
+    wall = time.perf_counter()
+    out_dir = Path(out_dir).resolve()
+    tasks = [CaseTask(campaign.wiring, case, campaign.metrics, inside(out_dir / "cases" / case.id, out_dir))
+             for case in campaign.cases]
+    records, todo = _earlier_results(tasks, say)
+    reused = len(records)
+    if not serial and not scheduler:
+        workers = min(workers or _cores(), len(todo))  # a worker without a case would only cost its start-up
+    where = ("in this process" if serial else f"on the Dask cluster at {scheduler}" if scheduler
+             else f"on {workers} local worker process(es)")
+    summary_csv = inside(out_dir / "summary.csv", out_dir)
+    try:
+        with _Progress(campaign, reused, progress, say) as bar:
+            bar.say(f"{campaign.name}: {len(tasks)} cases, {reused} done by an earlier sweep, {len(todo)} to run"
+                    + (f" {where}" if todo else ""))
+            cases = (_serial(todo, reuse) if serial or not todo
+                     else _on_dask(todo, workers, scheduler, reuse, bar.say, out_dir))
+            for record in cases:
+                records[record.case_id] = record
+                bar.done(record)
+    except KeyboardInterrupt as stop:
+        _write_partial_summary(campaign, tasks, records, summary_csv)
+        unfinished = sum(record.status == NOT_RUN for record in records.values())
+        raise SweepInterrupted(f"{describe(getattr(stop, 'signum', signal.SIGINT))}: {unfinished} of "
+                               f"{len(tasks)} cases not run; the partial summary is {summary_csv}; rerun the same "
+                               "command to run only those", getattr(stop, "signum", signal.SIGINT)) from None
+    summary = summary_frame(campaign, records)
+    summary.to_csv(summary_csv, index=False)
+    drawn = plot_summary(summary, campaign, inside(out_dir / "summary.png", out_dir)) if plot else None
+    failed = summary.loc[~summary["status"].isin(OK), "case_id"].tolist()
+    return CampaignResult(campaign, out_dir, summary, summary_csv, drawn, failed, reused, time.perf_counter() - wall)
+
+
+def _check_where(workers: int | None, scheduler: str | None, serial: bool) -> None:
     if serial and (scheduler or workers):
         raise UserError("a serial campaign runs in this process: it takes neither workers nor a scheduler")
     if scheduler and workers:
         raise UserError("the cluster at the scheduler address has its own workers: give workers or scheduler")
     if workers is not None and workers < 1:
         raise UserError(f"workers must be at least 1, got {workers}")
-    wall = time.perf_counter()
-    out_dir = Path(out_dir).resolve()
-    tasks = [CaseTask(campaign.wiring, case, campaign.metrics, out_dir / "cases" / case.id)
-             for case in campaign.cases]
-    records, todo = _earlier_results(tasks)
-    reused = len(records)
-    if not serial and not scheduler:
-        workers = min(workers or _cores(), len(todo))  # a worker without a case would only cost its start-up
-    where = ("in this process" if serial else f"on the Dask cluster at {scheduler}" if scheduler
-             else f"on {workers} local worker process(es)")
-    summary_csv = out_dir / "summary.csv"
-    try:
-        with _Progress(campaign, reused, progress, say) as bar:
-            bar.say(f"{campaign.name}: {len(tasks)} cases, {reused} done by an earlier sweep, {len(todo)} to run"
-                    + (f" {where}" if todo else ""))
-            cases = _serial(todo, reuse) if serial or not todo else _on_dask(todo, workers, scheduler, reuse, bar.say)
-            for record in cases:
-                records[record.case_id] = record
-                bar.done(record)
-    except KeyboardInterrupt:
-        unfinished = [c.id for c in campaign.cases if c.id not in records]
-        for case_id in unfinished:
-            records[case_id] = CaseRecord(case_id, NOT_RUN, "", "the sweep was interrupted before it")
-        out_dir.mkdir(parents=True, exist_ok=True)
-        summary_frame(campaign, records).to_csv(summary_csv, index=False)
-        raise SweepInterrupted(f"interrupted with {len(unfinished)} of {len(tasks)} cases not run; the partial "
-                               f"summary is {summary_csv}; rerun the same command to run only those") from None
-    summary = summary_frame(campaign, records)
-    summary.to_csv(summary_csv, index=False)
-    drawn = plot_summary(summary, campaign, out_dir / "summary.png") if plot else None
-    failed = summary.loc[~summary["status"].isin(OK), "case_id"].tolist()
-    return CampaignResult(campaign, out_dir, summary, summary_csv, drawn, failed, reused, time.perf_counter() - wall)
 
 
-def _earlier_results(tasks: list[CaseTask]) -> tuple[dict[str, CaseRecord], list[CaseTask]]:
+def _write_partial_summary(campaign: Campaign, tasks: list[CaseTask], records: dict[str, CaseRecord],
+                           summary_csv: Path) -> None:
+    """The summary of an interrupted sweep: a case a worker recorded before the stop counts as run,
+    though its result had not reached this process yet."""
+    for task in tasks:
+        if task.case.id in records:
+            continue
+        try:
+            recorded = finished_record(task)
+        except DamagedCase:
+            recorded = None
+        records[task.case.id] = (recorded[0] if recorded is not None
+                                 else CaseRecord(task.case.id, NOT_RUN, "", "the sweep was interrupted before it"))
+    summary_csv.parent.mkdir(parents=True, exist_ok=True)
+    summary_frame(campaign, records).to_csv(summary_csv, index=False)
+
+
+def _earlier_results(tasks: list[CaseTask], say: Callable[[str], None]) -> tuple[dict[str, CaseRecord], list[CaseTask]]:
     """The records that earlier sweeps left, measured again if the metrics asked for changed, and the
-    tasks still to run."""
+    tasks still to run: those not run, and those whose stored case is damaged."""
     records: dict[str, CaseRecord] = {}
     todo = []
     for task in tasks:
-        earlier = finished_record(task)
+        try:
+            earlier = finished_record(task)
+            if earlier is not None:
+                record, measured = earlier
+                records[task.case.id] = record if measured else remeasure(task, record)
+        except DamagedCase as exc:
+            say(f"case {task.case.name} ({task.case.id}): {exc}; running it again")
+            earlier = None
         if earlier is None:
             todo.append(task)
-        else:
-            record, measured = earlier
-            records[task.case.id] = record if measured else remeasure(task, record)
     return records, todo
 
 
@@ -133,7 +166,7 @@ def _serial(tasks: list[CaseTask], reuse: bool) -> Iterator[CaseRecord]:
 
 
 def _on_dask(tasks: list[CaseTask], workers: int | None, scheduler: str | None, reuse: bool,
-             say: Callable[[str], None]) -> Iterator[CaseRecord]:
+             say: Callable[[str], None], out_dir: Path) -> Iterator[CaseRecord]:
     from dataclasses import replace
 
     from distributed import as_completed
@@ -141,7 +174,7 @@ def _on_dask(tasks: list[CaseTask], workers: int | None, scheduler: str | None, 
 
     from .worker_setup import FreePoolAtExit
 
-    with _client(workers, scheduler, say) as client:
+    with _client(workers, scheduler, say, out_dir) as client:
         if reuse:
             client.register_plugin(FreePoolAtExit())
 
@@ -171,7 +204,7 @@ def _on_dask(tasks: list[CaseTask], workers: int | None, scheduler: str | None, 
 
 
 @contextmanager
-def _client(workers: int | None, scheduler: str | None, say: Callable[[str], None]) -> Iterator[Any]:
+def _client(workers: int | None, scheduler: str | None, say: Callable[[str], None], out_dir: Path) -> Iterator[Any]:
     import dask
     from distributed import Client, LocalCluster
 
@@ -193,16 +226,19 @@ def _client(workers: int | None, scheduler: str | None, say: Callable[[str], Non
         "distributed.scheduler.worker-saturation": 1.0,
         **{f"distributed.nanny.pre-spawn-environ.{name}": value for name, value in WORKER_ENVIRONMENT.items()},
     }
-    with dask.config.set(config):
+    # the workers' scratch space (dask-scratch-space) in a folder of the output folder, removed at the end
+    out_dir.mkdir(parents=True, exist_ok=True)
+    scratch = tempfile.TemporaryDirectory(prefix=".dask-", dir=out_dir, ignore_cleanup_errors=True)
+    with scratch, dask.config.set({**config, "temporary-directory": scratch.name}):
         # pre-spawn-environ reaches a worker before it starts, unless this process's environment sets the
         # variable already; env= then still sets it before the worker imports scipy, whose BLAS solves CARE
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                                env={name: str(value) for name, value in WORKER_ENVIRONMENT.items()},
                                preload=["auv_cosim.orchestrator.campaign.worker_setup"],
                                silence_logs=logging.CRITICAL)  # deaths are reported per case, as above
-    with cluster, Client(cluster) as client:
-        say(f"started {workers} local worker process(es) in {time.perf_counter() - started:.1f} s")
-        yield client
+        with cluster, Client(cluster) as client:
+            say(f"started {workers} local worker process(es) in {time.perf_counter() - started:.1f} s")
+            yield client
 
 
 CONNECT_TIMEOUT = 5.0  # s to reach a scheduler that answers at all (Dask's default waits 30 s)

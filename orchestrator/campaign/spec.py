@@ -12,11 +12,13 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ..errors import WiringError, did_you_mean, missing_file
+from ..paths import plain_name
 from ..core.system import System, load_infos, resolve
 from ..wiring import FMI_INTEGER, TableReader, Value, Wiring, load_wiring, read_toml, with_overrides
 from .metrics import MetricSpec, parse_metrics
@@ -24,6 +26,7 @@ from .metrics import MetricSpec, parse_metrics
 TOP_LEVEL = {"name", "wiring", "stop", "step", "set", "grid", "random", "cases", "metrics"}
 DISTRIBUTIONS = ("uniform", "integers", "choice")
 MAX_DRAWS = 1_000_000  # random draws per grid point: more would not fit in memory as cases
+MAX_CASES = 1_000_000  # cases of one campaign, refused before they are built (docs/campaigns.md)
 ZIP = "+"  # "plant.x0+plant.y0" = [[x, y], ...] varies the two together
 
 Settings = dict[str, Value]
@@ -67,13 +70,18 @@ def load_campaign(path: Path) -> Campaign:
     system = resolve(wiring, load_infos(wiring))
     target = _TargetCheck(r, system)
 
+    name = r.string("name", data["name"]) if "name" in data else path.stem
+    if plain_name(name):
+        raise r.fail("name", f"{name!r} {plain_name(name)}: the campaign's name is its output folder's",
+                     'give a plain name, e.g. name = "docking_matrix", or choose the folder with --out')
     fixed = _scalars(r, "set", _flatten(r.table("set", data.get("set", {}))), target)
     listed = _listed_cases(r, data.get("cases", []), target)
-    grid = _grid(r, r.table("grid", data.get("grid", {})), target)
+    axes = _grid_axes(r, r.table("grid", data.get("grid", {})), target)
+    _check_size(r, len(listed), [len(axis) for axis in axes], _draw_count(r, data))
+    grid = _grid(axes)
     draws = _random(r, r.table("random", data["random"]), target) if "random" in data else []
     parameters = _parameters(r, fixed, listed, grid, draws)
     cases = _combine(r, _fingerprint(wiring, system), fixed, listed, grid, draws, path.stem)
-    name = r.string("name", data["name"]) if "name" in data else path.stem
     metrics = parse_metrics(r, r.table("metrics", data.get("metrics", {})), system)
     return Campaign(path, name, wiring, cases, parameters, metrics, metrics.units(system))
 
@@ -173,8 +181,24 @@ def _listed_cases(r: TableReader, value: Any, target: _TargetCheck) -> list[tupl
     return cases
 
 
-def _grid(r: TableReader, table: dict[str, Any], target: _TargetCheck) -> list[tuple[str, Settings]]:
-    """The cartesian product of the [grid] keys, each point with a short label of its values."""
+def _draw_count(r: TableReader, data: dict[str, Any]) -> int:
+    """[random]'s count, 1 without one (its absence is _random's error)."""
+    flat = _flatten(r.table("random", data.get("random", {})), tables_below_names=True)
+    return r.integer("random.count", flat["count"], 1, MAX_DRAWS) if "count" in flat else 1
+
+
+def _check_size(r: TableReader, listed: int, axes: list[int], draws: int) -> None:
+    """Refuse a campaign of more than MAX_CASES cases before its cases are built."""
+    factors = [n for n in (listed, *axes, draws) if n > 1]
+    total = math.prod(factors)
+    if total > MAX_CASES:
+        key = "grid" if axes else "random.count" if draws > 1 else "cases"
+        raise r.fail(key, f"{total:,} cases ({' x '.join(f'{n:,}' for n in factors)}), more than {MAX_CASES:,}",
+                     "split the campaign into several files, or sample the space with [random] draws")
+
+
+def _grid_axes(r: TableReader, table: dict[str, Any], target: _TargetCheck) -> list[list[tuple[str, Settings]]]:
+    """The points of each [grid] key, each with a short label of its values."""
     axes = []
     for key, values in _flatten(table).items():
         where = f"grid.{key}"
@@ -192,6 +216,11 @@ def _grid(r: TableReader, table: dict[str, Any], target: _TargetCheck) -> list[t
             row = [r.scalar(f"{where}[{i}]", v) for v in row]
             points.append((",".join(_label(v) for v in row), dict(zip(names, row))))
         axes.append(points)
+    return axes
+
+
+def _grid(axes: list[list[tuple[str, Settings]]]) -> list[tuple[str, Settings]]:
+    """The cartesian product of the [grid] axes, each point labelled by its values."""
     if not axes:
         return []
     return [(" ".join(label for label, _ in point), {k: v for _, settings in point for k, v in settings.items()})

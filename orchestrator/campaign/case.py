@@ -11,12 +11,13 @@ from __future__ import annotations
 import json
 import math
 import os
+import signal
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import UserError, one_line
+from ..errors import Interrupted, UserError, one_line
 from ..core.execution import prepare, run
 from ..core.pool import InstancePool
 from ..wiring import Wiring, with_overrides
@@ -64,8 +65,8 @@ def run_case(task: CaseTask, pool: InstancePool | None = None) -> CaseRecord:
     try:
         wiring = with_overrides(task.wiring, settings=case.overrides, origins=case.origins)
         result = run(wiring, task.case_dir, say=lambda _: None, pool=pool)  # warnings repeat the checked wiring's
-        if result.status == "interrupted":  # Ctrl-C on the serial path ends the campaign, not the case
-            raise KeyboardInterrupt
+        if result.status == "interrupted":  # a stop signal on the serial path ends the campaign, not the case
+            raise Interrupted(result.signal or signal.SIGINT)
         metrics = _measure(result.csv, result.system, task.metrics) if result.ok else {}
         message = one_line(result.message)
         record = CaseRecord(case.id, result.status, message, "" if result.ok else message,

@@ -70,13 +70,16 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def _list_cases(campaign: Any, out_dir: Path) -> int:
     from ..exits import EXIT_OK
-    from ..campaign.case import CaseTask, finished_record
+    from ..campaign.case import CaseTask, DamagedCase, finished_record
 
     done = 0
     for case in campaign.cases:
-        finished = finished_record(CaseTask(campaign.wiring, case, campaign.metrics, out_dir / "cases" / case.id))
+        try:
+            finished = finished_record(CaseTask(campaign.wiring, case, campaign.metrics, out_dir / "cases" / case.id))
+            state = "done" if finished is not None else "to run"
+        except DamagedCase:
+            finished, state = None, "damaged: to run again"
         done += finished is not None
-        state = "done" if finished is not None else "to run"
         settings = " ".join(f"{key}={value}" for key, value in case.settings.items())
         print(f"{case.id}  {case.name}  [{state}]  {settings}")
     print(f"{len(campaign.cases)} cases: {done} done in {out_dir}, {len(campaign.cases) - done} to run")

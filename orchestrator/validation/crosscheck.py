@@ -27,6 +27,7 @@ from typing import Any
 
 from .. import __version__
 from ..errors import UserError
+from ..paths import inside
 
 TOOL = "auv-cosim"
 VERDICTS = ("passed", "failed", "rejected")
@@ -49,32 +50,55 @@ def platform() -> str:
     return this
 
 
-def find_models(tree: Path, platform_name: str) -> list[Path]:
+def find_models(tree: Path, platform_name: str) -> tuple[list[Path], list[Path]]:
     """The model folders of FMI 2.0 co-simulation FMUs for a platform, in a Cross-Check tree
-    (its root, or its fmus/ folder); those marked notCompliantWithLatestRules are skipped."""
+    (its root, or its fmus/ folder); those marked notCompliantWithLatestRules are skipped. Second:
+    the tool, version or model folders that are symlinks out of the tree, not followed."""
     if not tree.is_dir():
         raise UserError(f"{tree}: no such folder")
     fmus = tree if (tree / "2.0").is_dir() and not (tree / "fmus").is_dir() else tree / "fmus"
     base = fmus / "2.0" / "cs" / platform_name
-    folders = [f for f in sorted(base.glob("*/*/*")) if f.is_dir()
-               and not (f / "notCompliantWithLatestRules").exists()]
-    if not folders:
+    if base.exists():
+        inside(base, tree)
+    level, escaping = [base], []
+    for _ in range(3):  # <tool>/<version>/<model>
+        below = [entry for folder in level if folder.is_dir() for entry in sorted(folder.iterdir()) if entry.is_dir()]
+        escaping += [entry for entry in below if not _within(entry, tree)]
+        level = [entry for entry in below if _within(entry, tree)]
+    folders = [f for f in level if not (f / "notCompliantWithLatestRules").exists()]
+    if not folders and not escaping:
         raise UserError(f"{tree}: no model under {base} (the Cross-Check layout is "
                         "fmus/2.0/cs/<platform>/<tool>/<version>/<model>/<model>.fmu)")
-    return folders
+    return folders, escaping
+
+
+def _within(path: Path, root: Path) -> bool:
+    try:
+        inside(path, root)
+    except UserError:
+        return False
+    return True
 
 
 def check_model(folder: Path, platform_name: str, exchange: str, results: Path,
-                call_timeout: float = TIMEOUT) -> tuple[str, str]:
-    """Validate one model, its FMU in a worker process, and write its result files; (verdict, reason)."""
+                call_timeout: float = TIMEOUT, tree: Path | None = None,
+                results_root: Path | None = None) -> tuple[str, str]:
+    """Validate one model, its FMU in a worker process, and write its result files; (verdict, reason).
+    Nothing is read through a link out of `tree` (default: the model's folder), and nothing written
+    through one out of `results_root` (default: results)."""
     from ..results.tables import write_table
     from .validate import SimulationFailed, format_report, validate
 
     name = folder.name
     fmu, reference, options = folder / f"{name}.fmu", folder / f"{name}_ref.csv", folder / f"{name}_ref.opt"
     inputs = folder / f"{name}_in.csv"
+    written = results_root or results
+    inside(results, written)
     lines: list[str] = []
     try:
+        for read in (fmu, reference, options, inputs):
+            if read.exists() and not _within(read, tree or folder):
+                raise UserError(f"{read.name} is a symlink out of the tree (to {read.resolve()}); not followed")
         if not fmu.is_file():
             raise UserError(f"no {fmu.name}" + (" (the exporter gives a .nofmu)" if (folder / f"{name}.nofmu").exists()
                                                  else ""))
@@ -91,10 +115,10 @@ def check_model(folder: Path, platform_name: str, exchange: str, results: Path,
     else:
         lines = format_report(report, Path(reference.name))
         results.mkdir(parents=True, exist_ok=True)
-        write_table(results / f"{name}_out.csv", report.result.time,
+        write_table(inside(results / f"{name}_out.csv", written), report.result.time,
                     {n: (report.variables[n].type, report.result.columns[n]) for n in report.result.columns})
         verdict, reason = _verdict(report)
-    _write_results(results, verdict, reason, lines, folder, exchange)
+    _write_results(results, verdict, reason, lines, folder, exchange, written)
     return verdict, reason
 
 
@@ -122,11 +146,12 @@ def _verdict(report: Any) -> tuple[str, str]:
     return "passed", ""
 
 
-def _write_results(folder: Path, verdict: str, reason: str, lines: list[str], model: Path, exchange: str) -> None:
+def _write_results(folder: Path, verdict: str, reason: str, lines: list[str], model: Path, exchange: str,
+                   root: Path) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     for old in VERDICTS:
-        (folder / old).unlink(missing_ok=True)
-    (folder / verdict).touch()
+        inside(folder / old, root).unlink(missing_ok=True)
+    inside(folder / verdict, root).touch()
     run = f"auv-cosim validate {model.name}.fmu" + (f" --input {model.name}_in.csv"
                                                       if (model / f"{model.name}_in.csv").is_file() else "")
     run += f" --reference {model.name}_ref.csv --opt {model.name}_ref.opt" + (
@@ -140,19 +165,25 @@ def _write_results(folder: Path, verdict: str, reason: str, lines: list[str], mo
         text += ["## Why not passed" if verdict != "passed" else "## Note", "", reason, ""]
     if lines:
         text += ["## Validation", "", "```", *lines, "```", ""]
-    (folder / "README.md").write_text("\n".join(text))
+    inside(folder / "README.md", root).write_text("\n".join(text))
 
 
 def run_tree(tree: Path, results_root: Path, platform_name: str, exchange: str,
              call_timeout: float = TIMEOUT) -> list[Outcome]:
-    """Every model of the tree for the platform."""
+    """Every model of the tree for the platform; a folder that is a symlink out of the tree is rejected
+    unread, and no result is written through a symlink out of results_root."""
     outcomes = []
-    for folder in find_models(tree, platform_name):
+    folders, escaping = find_models(tree, platform_name)
+    for folder in folders:
         version_dir, tool_dir = folder.parent, folder.parent.parent
         results = (results_root / "2.0" / "cs" / platform_name / TOOL / __version__ / tool_dir.name
                    / version_dir.name / folder.name)
-        verdict, reason = check_model(folder, platform_name, exchange, results, call_timeout)
+        verdict, reason = check_model(folder, platform_name, exchange, results, call_timeout, tree, results_root)
         outcomes.append(Outcome(folder.name, tool_dir.name, version_dir.name, verdict, reason, str(results)))
+    for link in escaping:  # a tool, version or model folder
+        outcomes.append(Outcome(link.name, str(link.parent.relative_to(tree)), "", "rejected",
+                                f"{link.relative_to(tree)} is a symlink out of the tree (to {link.resolve()}); "
+                                "not followed", ""))
     return outcomes
 
 

@@ -144,3 +144,61 @@ def test_a_model_whose_fmu_never_returns_is_failed_after_the_call_timeout(tmp_pa
                                                  "t=0.5 s did not return within 3 s (experiment.call_timeout); "
                                                  "its process was stopped")
     assert (Path(outcome.results) / "failed").is_file()
+
+
+ONE_S = "StartTime,0\nStopTime,1\nStepSize,0.1\nRelTol,1e-6\n"
+
+
+@pytest.fixture()
+def hostile(tmp_path) -> tuple[Path, Path, Path]:
+    """A tree with one good model, a tool folder linked to a system folder, a model whose reference is
+    a link out of the tree, and results whose README.md and a verdict are links to files outside."""
+    build = tmp_path / "build"
+    build.mkdir()
+    gain = build_c_gain(build, sampled=False)
+    root, outside = tmp_path / "xc", tmp_path / "outside"
+    outside.mkdir()
+    (outside / "README.md").write_text("the user's own README\n")
+    (outside / "failed").write_text("keep me\n")
+    (outside / "secret_ref.csv").write_text(RAMP_IN)
+    base = root / "fmus" / "2.0" / "cs" / platform()
+    good = model(base, "gcc/1", gain, {"_in.csv": RAMP_IN, "_ref.csv": RAMP_IN}, ONE_S)
+    (base / "system").symlink_to("/usr/share")
+    linked = model(base, "gcc/2", gain, {"_in.csv": RAMP_IN}, ONE_S)
+    (linked / "CGain_ref.csv").symlink_to(outside / "secret_ref.csv")
+    results = root / "results" / "2.0" / "cs" / platform() / "auv-cosim" / __version__ / "gcc" / "1" / "CGain"
+    results.mkdir(parents=True)
+    (results / "README.md").symlink_to(outside / "README.md")
+    (results / "failed").symlink_to(outside / "failed")
+    return root, outside, good
+
+
+def test_crosscheck_follows_no_symlink_out_of_the_tree_for_models(hostile):
+    root, outside, _ = hostile
+    (root / "results").rename(root / "kept")  # results without links: this test is about reading
+    outcomes = {(o.tool, o.version, o.model): (o.verdict, o.reason) for o in run_tree(root, root / "results",
+                                                                                       platform(), "consistent")}
+    assert outcomes.pop(("gcc", "1", "CGain")) == ("passed", "")
+    assert outcomes.pop(("gcc", "2", "CGain")) == (
+        "rejected", f"CGain_ref.csv is a symlink out of the tree (to {outside / 'secret_ref.csv'}); not followed")
+    link = f"fmus/2.0/cs/{platform()}/system"
+    assert outcomes == {(str(Path(link).parent), "", "system"): (
+        "rejected", f"{link} is a symlink out of the tree (to /usr/share); not followed")}  # one line, not 1,000
+
+
+def test_crosscheck_writes_no_result_through_a_symlink_out_of_the_results(hostile):
+    root, outside, _ = hostile
+    done = run_cli("crosscheck", str(root))
+    assert done.returncode == 2 and len(done.stderr.splitlines()) == 1, done.stderr
+    assert "README.md: leads out of" in done.stderr or "failed: leads out of" in done.stderr
+    assert (outside / "README.md").read_text() == "the user's own README\n"
+    assert (outside / "failed").read_text() == "keep me\n"
+
+
+def test_a_results_folder_linked_out_of_the_results_root_is_refused(hostile, tmp_path):
+    root, outside, _ = hostile
+    (root / "results" / "2.0").rename(tmp_path / "moved")
+    (root / "results" / "2.0").symlink_to(outside)
+    done = run_cli("crosscheck", str(root))
+    assert done.returncode == 2 and "leads out of" in done.stderr and len(done.stderr.splitlines()) == 1
+    assert sorted(p.name for p in outside.iterdir()) == ["README.md", "failed", "secret_ref.csv"]

@@ -112,7 +112,7 @@ class IsolatedInstance:
         cmd_read, self._cmd = os.pipe()
         self._reply_fd, reply_write = os.pipe()
         self._process = subprocess.Popen(
-            [sys.executable, "-m", __name__, str(cmd_read), str(reply_write), str(self._memfd)],
+            [sys.executable, "-m", __name__, str(cmd_read), str(reply_write), str(self._memfd), str(os.getpid())],
             pass_fds=(cmd_read, reply_write, self._memfd), stdin=subprocess.DEVNULL)
         os.close(cmd_read)
         os.close(reply_write)
@@ -303,11 +303,11 @@ def _anonymous_file() -> int:
 # -- the worker -------------------------------------------------------------------
 
 
-def _worker(cmd: int, reply: int, memfd: int) -> None:
+def _worker(cmd: int, reply: int, memfd: int, master: int) -> None:
     """Serve one instance until CLOSE or the master's end (EOF on the command pipe)."""
     for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(signum, signal.SIG_IGN)  # the master decides; it kills this process when it must
-    _die_with_parent()
+    _die_with_parent(master)
     logs: list[tuple[str, str, int, str]] = []
 
     def answer(kind: int, status: int, result: Any = None) -> None:
@@ -402,16 +402,19 @@ def _read_exactly(fd: int, n: int) -> bytes:
     return data
 
 
-def _die_with_parent() -> None:
-    """Linux: end this worker with the master, even if the master is killed outright."""
-    parent = os.getppid()
+def _die_with_parent(master: int) -> None:
+    """Linux: end this worker with the master, even if the master is killed outright, also before this
+    line: a master that died while this process started up is no longer its parent."""
     try:
         ctypes.CDLL(None).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
     except (OSError, AttributeError):
-        return
-    if os.getppid() != parent:
+        pass
+    if os.getppid() != master:
         os._exit(1)
 
 
 if __name__ == "__main__":
-    _worker(*(int(a) for a in sys.argv[1:4]))
+    try:
+        _worker(*(int(a) for a in sys.argv[1:5]))
+    except BrokenPipeError:  # the master is gone: nobody to tell
+        os._exit(1)

@@ -247,3 +247,68 @@ def test_the_controller_state_round_trips_under_every_law(law):
     expected = run(20, 40)
     slave._set_fmu_state(slave._fmu_state_from_bytes(saved))
     assert run(20, 40) == expected
+
+
+class _Planted:
+    """A pickle that creates a file when loaded, as a hostile state could."""
+
+    def __init__(self, marker: str) -> None:
+        self.marker = marker
+
+    def __reduce__(self):
+        return (open, (self.marker, "w"))
+
+
+@pytest.fixture()
+def controller():
+    slave = AuvController(instance_name="controller")
+    slave.exit_initialization_mode()
+    slave.do_step(0.0, H)
+    return slave
+
+
+def _set(slave, data: bytes) -> tuple[str, dict]:
+    """Set serialized bytes into the slave: the error it logged ("" if none) and its fields after."""
+    logged = []
+    slave.log = lambda text, *args, **kwargs: logged.append(text)  # the slave's own logging, captured
+    before = {k: v for k, v in slave.__dict__.items() if k != "log"}
+    slave._set_fmu_state(slave._fmu_state_from_bytes(data))
+    del slave.log
+    return (logged[-1] if logged else ""), before
+
+
+@pytest.mark.parametrize("damage, message", [
+    (lambda b: b[:-10], "the serialized state holds"),
+    (lambda b: b[:30], "cut short"),
+    (lambda b: b[:-1] + bytes([b[-1] ^ 1]), "corrupt: its SHA-256 does not match"),
+    (lambda b: b + b"x", "its header says"),
+    (lambda b: bytes(100), "not an FMU state serialized by an auv-cosim FMU"),
+    (lambda b: b"", "not an FMU state serialized by an auv-cosim FMU"),
+])
+def test_a_corrupt_serialized_state_is_refused_before_it_is_unpickled(controller, damage, message):
+    saved = controller._fmu_state_to_bytes(controller._get_fmu_state())
+    error, before = _set(controller, damage(saved))
+    assert error.startswith("FMU state not set: ") and message in error
+    assert controller.time == before["time"] and controller.core is before["core"]  # the instance kept its state
+
+
+def test_a_state_whose_pickle_was_replaced_runs_none_of_its_code(controller, tmp_path):
+    import pickle
+
+    from auv_cosim.components.fmi import state
+
+    saved = controller._fmu_state_to_bytes(controller._get_fmu_state())
+    marker = tmp_path / "planted"
+    hostile = saved[:saved.index(b"\0", len(state._MAGIC)) + 1 + state._LENGTH.size + state._DIGEST]
+    hostile += pickle.dumps(_Planted(str(marker)))  # the header's length and digest are the original's
+    error, _ = _set(controller, hostile)
+    assert "FMU state not set: " in error and not marker.exists()
+
+
+def test_a_state_of_another_build_is_refused_by_its_owner_though_intact(controller):
+    from auv_cosim.components.fmi import state
+
+    other = state.FmuState(b"auvcontroller_0000000000000000.AuvController", None, None,
+                           state.to_bytes(controller._get_fmu_state())[-100:])
+    error, _ = _set(controller, state.to_bytes(other))
+    assert "it is a state of 'auvcontroller_0000000000000000.AuvController', not of this FMU build" in error

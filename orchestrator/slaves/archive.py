@@ -73,6 +73,20 @@ def unsafe_name(name: str) -> str:
     return ""
 
 
+def check_description(fmu: Path) -> None:
+    """Refuse an FMU whose modelDescription.xml declares more than the bound, before it is parsed
+    (zipfile stops reading a member at its declared size)."""
+    try:
+        with zipfile.ZipFile(fmu) as zf:
+            size = zf.getinfo("modelDescription.xml").file_size
+    except (KeyError, zipfile.BadZipFile, OSError):
+        return  # the reader says what is wrong
+    limit = max_unpacked()
+    if size > limit:
+        raise UserError(f"{fmu}: its modelDescription.xml declares {_size(size)}, more than the bound of "
+                        f"{_size(limit)}; refused (set {LIMIT_VARIABLE} higher for an FMU you trust)")
+
+
 def _size(n: int) -> str:
     return f"{n / (1 << 30):.3g} GiB" if n >= 1 << 30 else f"{n / (1 << 20):.3g} MiB"
 

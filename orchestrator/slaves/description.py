@@ -18,6 +18,7 @@ import fmpy
 from fmpy import read_model_description
 
 from ..errors import UserError, missing_file, printable
+from .archive import check_description
 
 # The five kinds of value the master exchanges, FMI 2.0's types (buffers.py holds them)
 TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration")
@@ -79,6 +80,7 @@ def read_fmu(path: Path) -> FmuInfo:
     if not zipfile.is_zipfile(path):
         raise UserError(f"{path}: not an FMU: an FMU is a zip archive of modelDescription.xml and binaries"
                         + (", not the XML file alone" if path.suffix.lower() == ".xml" else ""))
+    check_description(path)
     try:
         md = read_model_description(str(path), validate=False)
     except (zipfile.BadZipFile, KeyError) as exc:

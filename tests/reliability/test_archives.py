@@ -186,3 +186,27 @@ def test_an_ssp_archive_has_the_same_bounds_and_name_rules(tmp_path, monkeypatch
     with pytest.raises(UserError, match=r"'resources/zeros\.bin', 2 MiB\); refused as a likely zip bomb"):
         load_ssp(ssp_with(tmp_path, "resources/zeros.bin", 2 * MIB), work)
     assert list(work.iterdir()) == [] and not (tmp_path / "escape.txt").exists()
+
+
+def test_xml_bombs_and_external_entities_in_a_model_description_are_refused(tmp_path, cache, monkeypatch):
+    from auv_cosim.orchestrator.slaves.description import read_fmu
+
+    body = ('<fmiModelDescription fmiVersion="2.0" modelName="&x;" guid="g"><CoSimulation modelIdentifier="m"/>'
+            "<ModelVariables/><ModelStructure/></fmiModelDescription>")
+    laughs = "".join(f'<!ENTITY l{i + 1} "{f"&l{i};" * 10}">' for i in range(9))
+    documents = {
+        "laughs": f'<?xml version="1.0"?><!DOCTYPE d [<!ENTITY l0 "lol">{laughs}<!ENTITY x "&l9;">]>{body}',
+        "external": f'<?xml version="1.0"?><!DOCTYPE d [<!ENTITY x SYSTEM "file:///etc/hostname">]>{body}',
+    }
+    for name, text in documents.items():
+        fmu = tmp_path / f"{name}.fmu"
+        with zipfile.ZipFile(fmu, "w") as zf:
+            zf.writestr("modelDescription.xml", text)
+        with pytest.raises(UserError, match=rf"^{fmu}: unreadable modelDescription.xml: "):
+            read_fmu(fmu)
+    big = tmp_path / "big.fmu"
+    with zipfile.ZipFile(big, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+        zf.writestr("modelDescription.xml", '<?xml version="1.0"?>' + " " * (2 * MIB) + body)
+    monkeypatch.setenv("AUVCOSIM_MAX_UNPACKED", "1M")
+    with pytest.raises(UserError, match=r"its modelDescription.xml declares 2 MiB, more than the bound of 1 MiB"):
+        read_fmu(big)

@@ -23,12 +23,14 @@ def cache_root() -> Path:
 
 
 def entries() -> list[tuple[Path, int, float]]:
-    """(folder, bytes, age in days) of every cached item, in each use's folder."""
+    """(folder, bytes, age in days) of every cached item, in each use's folder; a symlink is an item
+    itself, never followed, so that cleaning removes the link and nothing it points to."""
     now = time.time()
     found = []
     root = cache_root()
-    for area in sorted(p for p in root.iterdir() if p.is_dir()) if root.is_dir() else ():
+    for area in sorted(p for p in root.iterdir() if p.is_dir() and not p.is_symlink()) if root.is_dir() else ():
         for item in sorted(area.iterdir()):
-            files = [f for f in item.rglob("*") if f.is_file()] if item.is_dir() else [item]
-            found.append((item, sum(f.stat().st_size for f in files), (now - item.stat().st_mtime) / 86400))
+            folder = item.is_dir() and not item.is_symlink()
+            files = [f for f in item.rglob("*") if f.is_file() and not f.is_symlink()] if folder else [item]
+            found.append((item, sum(f.lstat().st_size for f in files), (now - item.lstat().st_mtime) / 86400))
     return found

@@ -33,7 +33,7 @@ def _cache(args: argparse.Namespace) -> int:
         return EXIT_OK
     doomed = [(path, size) for path, size, age in items if args.older_than is None or age >= args.older_than]
     for path, _ in doomed:
-        shutil.rmtree(path) if path.is_dir() else path.unlink()
+        shutil.rmtree(path) if path.is_dir() and not path.is_symlink() else path.unlink()  # a link, not its target
     print(f"removed {len(doomed)} item(s), {_megabytes(sum(size for _, size in doomed))}, from {cache_root()}")
     return EXIT_OK
 

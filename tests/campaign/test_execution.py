@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import pandas as pd
 import pytest
 from distributed import LocalCluster
@@ -9,7 +13,7 @@ from distributed import LocalCluster
 from auv_cosim.orchestrator.campaign import load_campaign, run_campaign
 from auv_cosim.orchestrator.errors import UserError
 from tests.campaign.conftest import write_campaign
-from tests.support import run_cli
+from tests.support import ROOT, run_cli
 
 SWEEP = """
     stop = 1.5
@@ -76,9 +80,14 @@ def test_failing_cases_are_recorded_with_their_error_and_the_campaign_goes_on(sy
         name = "bad value"
         set = { "int.x0" = "abc" }
         """
-    done = run_cli("sweep", str(write_campaign(tmp_path / "failing.toml", text)), "-o", str(tmp_path / "out"),
-                   "--workers", "2")
+    scratch = tmp_path / "tmpdir"  # where Dask would leave its dask-scratch-space
+    scratch.mkdir()
+    done = subprocess.run([sys.executable, "-m", "auv_cosim.orchestrator", "sweep",
+                           str(write_campaign(tmp_path / "failing.toml", text)), "-o", str(tmp_path / "out"),
+                           "--workers", "2"], capture_output=True, text=True, cwd=ROOT, timeout=300,
+                          env={**os.environ, "TMPDIR": str(scratch)})
     assert done.returncode == 1, done.stderr
+    assert not list(tmp_path.rglob("dask-scratch-space")) and not list((tmp_path / "out").glob(".dask-*"))
     assert "auv-cosim: 2 of 3 cases failed; their errors are in" in done.stderr
     summary = pd.read_csv(tmp_path / "out" / "summary.csv", keep_default_na=False).set_index("name")
     assert summary.loc["fine", "status"] == "completed" and float(summary.loc["fine", "final.int.y"]) == pytest.approx(0.9 ** 20)

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import plugins
+from ..paths import inside
 from .metadata import read_metadata
 from ..core.system import System
 
@@ -54,7 +55,7 @@ def plot_results(csv: Path, out_dir: Path) -> list[Path]:
             fig.suptitle(f"{component}: logged signals")
             place_panels(fig, axes)
             suffix = f"_{part + 1}" if len(columns) > MAX_PANELS else ""
-            path = out_dir / f"{component}{suffix}.png"
+            path = inside(out_dir / f"{component}{suffix}.png", out_dir)
             fig.savefig(path, dpi=110)
             plt.close(fig)
             written.append(path)

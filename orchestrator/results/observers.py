@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from ..errors import SimulationError, UserError, printable
-from ..paths import inside
 
 
 class Observer(Protocol):
@@ -214,8 +213,6 @@ def output_folder(path: Path) -> Path:
         raise UserError(f"{where} cannot be created: {blocker} is a file, not a folder") from None
     except OSError as exc:
         raise UserError(f"{where} cannot be created: {exc.strerror or exc}") from None
-    for name in ("results.csv", "results.meta.json"):  # no write through a link out of the folder
-        inside(path / name, path)
     if not os.access(path, os.W_OK | os.X_OK):
         raise UserError(f"{where} is not writable; give another folder")
     return path

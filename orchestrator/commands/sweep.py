@@ -71,18 +71,23 @@ def _sweep(args: argparse.Namespace) -> int:
 def _list_cases(campaign: Any, out_dir: Path, as_json: bool) -> int:
     from ..exits import EXIT_OK
     from ..jsonout import print_json
-    from ..campaign.case import CaseTask, finished_record
+    from ..campaign.case import CaseTask, DamagedCase, finished_record
 
     cases = []
     for case in campaign.cases:
-        finished = finished_record(CaseTask(campaign.wiring, case, campaign.metrics, out_dir / "cases" / case.id))
-        cases.append({"id": case.id, "name": case.name, "done": finished is not None, "settings": case.settings})
+        try:
+            finished = finished_record(CaseTask(campaign.wiring, case, campaign.metrics, out_dir / "cases" / case.id))
+            state = "done" if finished is not None else "to run"
+        except DamagedCase:
+            state = "damaged: to run again"
+        cases.append({"id": case.id, "name": case.name, "done": state == "done", "state": state,
+                      "settings": case.settings})
     done = sum(case["done"] for case in cases)
     if as_json:
         print_json({"out": out_dir, "cases": cases, "done": done, "to_run": len(cases) - done})
         return EXIT_OK
     for case in cases:
         settings = " ".join(f"{key}={value}" for key, value in case["settings"].items())
-        print(f"{case['id']}  {case['name']}  [{'done' if case['done'] else 'to run'}]  {settings}")
+        print(f"{case['id']}  {case['name']}  [{case['state']}]  {settings}")
     print(f"{len(campaign.cases)} cases: {done} done in {out_dir}, {len(campaign.cases) - done} to run")
     return EXIT_OK

@@ -75,7 +75,14 @@ def _kind_of(value: Value) -> str:
 
 
 def _read_csv(source: Source, wiring: Path, where: str) -> tuple[Signals, dict[str, str], dict[str, str]]:
-    path = source.csv
+    rows = _rows(source.csv, wiring, where)
+    names, units = _header(rows[0], source.csv, dict(source.units))
+    kinds = {name: source.types.get(name, "Real") for name in names}
+    return _samples(rows, names, kinds, source.csv), kinds, units
+
+
+def _rows(path: Path, wiring: Path, where: str) -> list[list[str]]:
+    """The file's rows, with at least a header of time and one signal."""
     problem = missing_file(path, "CSV")
     if problem:
         raise WiringError(str(wiring), f"{where}.csv", f"{cut(printable(path))}: {problem}")
@@ -88,8 +95,13 @@ def _read_csv(source: Source, wiring: Path, where: str) -> tuple[Signals, dict[s
         hint = f"its cells are separated by {separated!r}: write commas" if separated else ""
         raise WiringError(str(path), "line 1", "a source needs a header: time, then one column per signal, "
                           "separated by commas", hint)
-    names, units = [], dict(source.units)
-    for cell in rows[0][1:]:
+    return rows
+
+
+def _header(header: list[str], path: Path, units: dict[str, str]) -> tuple[list[str], dict[str, str]]:
+    """The signals' names, and their units where the wiring gives none: `name [unit]`."""
+    names: list[str] = []
+    for cell in header[1:]:
         match = _HEADER.match(cell)
         if match is None:
             raise WiringError(str(path), "line 1", f"cannot read the column name {cut(repr(cell))}",
@@ -99,7 +111,11 @@ def _read_csv(source: Source, wiring: Path, where: str) -> tuple[Signals, dict[s
         names.append(match[1])
         if match[2]:
             units.setdefault(match[1], match[2].strip())
-    kinds = {name: source.types.get(name, "Real") for name in names}
+    return names, units
+
+
+def _samples(rows: list[list[str]], names: list[str], kinds: dict[str, str], path: Path) -> Signals:
+    """The rows after the header as signals: times in order, each cell of its column's type."""
     body = [(number, row) for number, row in enumerate(rows[1:], 2) if row]
     if not body:
         raise WiringError(str(path), "line 2", "no samples", "give at least one row: time, values")
@@ -115,7 +131,7 @@ def _read_csv(source: Source, wiring: Path, where: str) -> tuple[Signals, dict[s
         times.append(t)
         for name, cell in zip(names, row[1:]):
             columns[name].append(_cell(cell, kinds[name], path, number, name))
-    return Signals(tuple(times), {name: tuple(v) for name, v in columns.items()}), kinds, units
+    return Signals(tuple(times), {name: tuple(v) for name, v in columns.items()})
 
 
 def _number(cell: str, path: Path, line: int, column: str) -> float:

@@ -96,6 +96,7 @@ class Component:
     step_multiple: int = 1
     isolate: bool | None = None  # in a worker process of its own; None: the default (docs/reliability.md)
     python_class: str | None = None  # a Python component: the class in the .py file `fmu` (python_component.py)
+    unconnected: tuple[str, ...] = ()  # inputs meant to keep their start values (names or globs): not warned of
     # where a parameter's value came from when not from the wiring file: name -> (source, key),
     # e.g. ("command line", "--set plant.u0=fast"), so that an error names it
     origins: dict[str, tuple[str, str]] = field(default_factory=dict)
@@ -483,6 +484,7 @@ def _components(r: TableReader, value: Any, base: Path) -> dict[str, Component]:
             step_multiple=r.get(key, spec, "step_multiple", COMPONENT["step_multiple"]),
             isolate=r.get(key, spec, "isolate", COMPONENT["isolate"]),
             python_class=python_class,
+            unconnected=tuple(r.get(key, spec, "unconnected", COMPONENT["unconnected"])),
         )
         if python_class and components[name].isolate:
             raise r.fail(f"{key}.isolate", "a Python component runs in the master's process",

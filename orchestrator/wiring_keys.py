@@ -118,6 +118,7 @@ COMPONENT = {
     "parameters": Key("scalars", "start values of parameters and inputs by variable name", {}),
     "step_multiple": Key("integer", "step every n-th communication point", 1, minimum=1),
     "isolate": Key("boolean", "run the FMU in a worker process of its own (docs/reliability.md)"),
+    "unconnected": Key("strings", "inputs meant to keep their start values, by name or glob: no warning", ()),
 }
 
 SOURCE = {

@@ -87,14 +87,30 @@ def _summary(result: RunResult, figures: list[Path], results: Path) -> dict[str,
 
 
 def _print_summary(result: RunResult, figures: list[Path], results: Path) -> None:
-    print(f"{result.status}: {result.steps} steps to t={result.end_time:g} s in {result.wall_time:.2f} s "
-          f"({result.real_time_factor:.0f}x real time){'; ' + result.message if result.message else ''}")
+    print(f"{_outcome(result)}: {result.steps} steps to t={result.end_time:g} s in {result.wall_time:.2f} s "
+          f"({_factor(result.real_time_factor)} real time){'; ' + result.message if result.message else ''}")
     for statistics in (result.lateness, result.loops, result.coupling):
         if statistics is not None:
             print(statistics)
     print(f"results: {results}")
     for figure in figures:
         print(f"plot:    {figure}")
+
+
+def _outcome(result: RunResult) -> str:
+    """A run that ends on its stop condition completed what it was for; the condition's own words
+    (its variable's description) say what that was."""
+    system = result.system
+    stop = system.stop_when if system is not None else None
+    if result.status != "stopped" or stop is None or " became true " not in result.message:
+        return result.status
+    _, variable = stop
+    return f"completed ({variable.description})" if variable.description else "completed"
+
+
+def _factor(factor: float) -> str:
+    """A real-time factor with the digits that show it: 323x, 12.5x, 0.15x."""
+    return f"{factor:.0f}x" if factor >= 100 else f"{factor:.3g}x"
 
 
 def _failed(result: RunResult) -> int:

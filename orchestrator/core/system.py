@@ -110,8 +110,10 @@ def resolve(wiring: Wiring, infos: dict[str, FmuInfo]) -> System:
     order = checker.order(links, feedthrough)
     exchange_order = _topological(list(infos), links, feedthrough)
     warnings = checker.warnings
+    _check_unconnected(wiring, infos)
     unconnected = [f"{c}.{name}" for c, info in infos.items() for name in info.names("input")
-                   if (c, name) not in connected_inputs and name not in wiring.components[c].parameters]
+                   if (c, name) not in connected_inputs and name not in wiring.components[c].parameters
+                   and not _meant_unconnected(wiring, c, name)]
     if unconnected:
         warnings.append(f"{len(unconnected)} input(s) not connected, kept at their start values: "
                         + ", ".join(unconnected))
@@ -153,6 +155,22 @@ def _ports(system: System) -> dict[str, Ports]:
             inputs[component].setdefault(v.name, v)
     return {name: Ports(list(inputs[name].values()), list(outputs[name].values()), events[name])
             for name in system.infos}
+
+
+def _check_unconnected(wiring: Wiring, infos: dict[str, FmuInfo]) -> None:
+    """Each pattern of components.X.unconnected names an input of X."""
+    for name, component in wiring.components.items():
+        inputs = infos[name].names("input")
+        for i, pattern in enumerate(component.unconnected):
+            if not fnmatch.filter(inputs, pattern):
+                raise WiringError(str(wiring.source), f"components.{name}.unconnected[{i}]",
+                                  f"{pattern!r} matches no input of {name}", did_you_mean(pattern, inputs))
+
+
+def _meant_unconnected(wiring: Wiring, component: str, name: str) -> bool:
+    """Whether the wiring declares this input as meant to keep its start value (components.X.unconnected)."""
+    spec = wiring.components.get(component)
+    return spec is not None and any(fnmatch.fnmatchcase(name, pattern) for pattern in spec.unconnected)
 
 
 def parse_value(variable: Variable, value: Value, where: str, source: str) -> Any:

@@ -15,12 +15,20 @@ import numpy as np
 from .docking import DockingPlan, plan_docking_path
 from .geometry import DockingGeometry
 from .ilos import integral_rate
-from .los import los_angles, path_errors
+from .los import los_angles, make_segment, path_errors
 from .obstacles import first_intrusion, parse_obstacles
+from .orientation import field_orientation, lqr_orientations, unwrap
 from .params import GuidanceParams, parse_waypoints
+from .path_speed import surge_command, target_rate
+from .safety import Safety, safety_state
 from .speed import SpeedProfile
 from .status import PlanStatus
-from .waypoints import WaypointPath
+from .vector_field import SwitchingVectorField, field, generate_path
+from .waypoints import WaypointPath, waypoint_angle
+
+# eq. 4.9's direction is kept only where |Q| is at least this fraction of sum(rho): at and around
+# the field minimum, where the virtual vehicle rests while the weights switch, Q ~ 0 has no direction
+_FIELD_DIRECTION_FLOOR = 0.05
 
 
 class Phase(IntEnum):
@@ -88,6 +96,8 @@ class Guidance:
         self._y_int = 0.0  # integral LOS state, m (ilos.py)
         self._e_y = 0.0  # cross-track error of the last update, m
         self._last: tuple[float, float, float] | None = None  # position of the last update
+        self._chi: float | None = None  # path variable of eqs. 5.7-5.8, m of arc length (path_speed.py)
+        self._arc = 0.0  # the vehicle's arc length along the path at the last update, m
 
     @property
     def waypoints(self) -> np.ndarray:
@@ -110,19 +120,60 @@ class Guidance:
         self._segment = 0
         self._phase = Phase.HOMING
         self.arrival_time = None
+        self._chi = None
         self._last = self.planned_from = (x, y, z)
         self.plan_count += 1
         if self.status is not PlanStatus.OK:
             self.path = None
             self._phase = Phase.FAILED
             return self.status
-        self.path = WaypointPath(waypoints, p.transition_distance, p.acceptance_radius, ramp=p.profile == "tuned")
         self._docking = [bool(v) for v in docking]
         self._final_index = int(final_index)
+        orientations = self._orientations(waypoints) if p.field_heading or p.waypoint_lqr_weight else None
+        self.path = WaypointPath(waypoints, p.transition_distance, p.acceptance_radius, ramp=p.profile == "tuned",
+                                 orientations=orientations)
         if explicit:
             last = self.path.segments[-1]
             self._axis = (last.tx, last.ty, last.tz)
         return self.status
+
+    def _orientations(self, waypoints: np.ndarray) -> list[tuple[float, float]]:
+        """(psi_i, theta_i) at every waypoint: eq. 5.18-5.19's bisectors, eq. 4.9's field direction in
+        place of psi_i on docking preparation before the final approach (``field_heading``), then
+        eq. 5.17's LQR optimum over all interior waypoints (``waypoint_lqr_weight``; orientation.py)."""
+        p = self.params
+        legs = [make_segment(a, b) for a, b in zip(waypoints[:-1], waypoints[1:])]
+        psi = [legs[0].psi] + [waypoint_angle(a.psi, b.psi) for a, b in zip(legs, legs[1:])]
+        theta = [legs[0].theta] + [a.theta + 0.5 * (b.theta - a.theta) for a, b in zip(legs, legs[1:])]
+        if p.field_heading and self.plan_result is not None and len(self.plan_result.docking_path):
+            for i, heading in self._field_headings(waypoints).items():
+                psi[i] = heading
+        if p.waypoint_lqr_weight:
+            psi = [psi[0]] + lqr_orientations(unwrap(psi[1:], psi[0]), psi[0], p.waypoint_lqr_weight)
+            theta = [theta[0]] + lqr_orientations(theta[1:], theta[0], p.waypoint_lqr_weight)
+        return list(zip(psi, theta)) + [(legs[-1].psi, legs[-1].theta)]
+
+    def _field_headings(self, waypoints: np.ndarray) -> dict[int, float]:
+        """Eq. 4.9 at each interior docking-preparation waypoint before the final approach, with the
+        switching weights (eq. 4.14) the virtual vehicle had at the nearest point of its track."""
+        p, nodes = self.params, self.geometry.nodes
+        prep = self.plan_result.docking_path
+        vf = SwitchingVectorField(nodes, p.weights_stage1, p.weights_stage2, p.switch_start, p.switch_length)
+        fractions: list[float] = []
+        # the same run as the plan's (docking.py), recorded: a stop condition only cuts it short
+        generate_path(vf, prep[0], p.planning_step, p.field_epsilon, max_steps=p.max_planning_steps,
+                      switch_in_valley=p.profile == "thesis", fractions=fractions)
+        lambdas = np.array(fractions[: len(prep)])
+        stage1, stage2 = np.array(p.weights_stage1), np.array(p.weights_stage2)
+        headings = {}
+        for i in range(1, min(self._final_index, len(waypoints) - 1)):
+            if not self._docking[i]:
+                continue
+            lam = float(lambdas[int(np.argmin(np.linalg.norm(prep - waypoints[i], axis=1)))])
+            weights = (1.0 - lam) * stage1 + lam * stage2
+            if float(np.linalg.norm(field(waypoints[i], nodes, weights))) >= _FIELD_DIRECTION_FLOOR * weights.sum():
+                headings[i] = field_orientation(waypoints[i], nodes, weights)
+        return headings
 
     def _load(self, start: np.ndarray, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
         """Checks for a given path; its last segment is the final approach into the dock."""
@@ -152,6 +203,7 @@ class Guidance:
             self._segment = self.path.nearest(x, y, z)
             self._phase = Phase.DOCKING_PREPARATION if self._docking[self._segment] else Phase.HOMING
         self._y_int = 0.0  # it integrated the error along another part of the path
+        self._chi = None  # and the path variable starts again where the vehicle is
 
     def _behind_dock(self, x: float, y: float, z: float) -> bool:
         dock, axis = self._dock, self._axis
@@ -159,11 +211,24 @@ class Guidance:
 
     def advance(self, h: float) -> None:
         """Integrate the integral-LOS state over a step of h seconds with the last update's error held."""
-        if self.path is not None and self._phase is not Phase.ARRIVED and self.params.integral_gain:
-            self._y_int += h * integral_rate(self._e_y, self._y_int, self.params.integral_gain, self.params.lookahead)
+        if self.path is None or self._phase is Phase.ARRIVED:
+            return
+        p = self.params
+        if p.integral_gain:
+            self._y_int += h * integral_rate(self._e_y, self._y_int, p.integral_gain, p.lookahead)
+        if p.path_speed_gain and self._chi is not None:
+            u_target = self.speed_profile.speed(self._path_length() - self._chi)
+            self._chi += h * target_rate(u_target, self._arc, self._chi, p.path_speed_gain)
+
+    def _path_length(self) -> float:
+        return self.path.segments[0].length + self.path.length_after[0]
 
     def update(self, t: float, x: float, y: float, z: float, psi: float, theta: float, u: float) -> GuidanceOutput:
         """One guidance step at time t (s) for position (x, y, z) m NED, attitude (psi, theta) rad, surge u m/s."""
+        return self._step(t, x, y, z, psi, theta, u, check_safety=self.params.safety_tolerance > 0.0)
+
+    def _step(self, t: float, x: float, y: float, z: float, psi: float, theta: float, u: float,
+              check_safety: bool) -> GuidanceOutput:
         if self.status is None:
             if not has_fix(x, y, z, psi, theta, u):
                 # no fix yet: hold, as without a path, but this is no failure
@@ -190,10 +255,24 @@ class Guidance:
                                     p.psi_correction_max, p.theta_min, p.theta_max,
                                     p.integral_gain * self._y_int)
         self._e_y = e_y
+        if check_safety and not jumped and self._phase is not Phase.ARRIVED:
+            off = math.sqrt((along - s) ** 2 + e_y * e_y + e_z * e_z)
+            state = safety_state(off, p.safety_tolerance, lambda: self.plan(x, y, z) is PlanStatus.OK)
+            if state is Safety.UNSAFE:
+                reason = self.message
+                self.status = PlanStatus.UNSAFE
+                self.message = (f"not safe (Definition 4.1): {off:.2f} m off the path at t = {t:g} s and no "
+                                f"trajectory from there to the dock: {reason}")
+                return self._step(t, x, y, z, psi, theta, u, check_safety=False)
+            if state is Safety.SAFE_TRAJECTORY:  # the new plan starts here: follow it
+                return self._step(t, x, y, z, psi, theta, u, check_safety=False)
         z_d = seg.z0 + (s / seg.length) * (seg.z1 - seg.z0)
         remaining = seg.length - s + path.length_after[k]
-        u_d = self.speed_profile.speed(remaining)
-        u_d_dot = -self.speed_profile.slope(remaining) * u
+        if p.path_speed_gain:
+            u_d, u_d_dot = self._path_speed(remaining)
+        else:
+            u_d = self.speed_profile.speed(remaining)
+            u_d_dot = -self.speed_profile.slope(remaining) * u
         dock = self._dock
         distance = math.dist((x, y, z), dock)
 
@@ -211,3 +290,15 @@ class Guidance:
                                   distance, True, PlanStatus.OK, False)
         return GuidanceOutput(psi_d, theta_d, z_d, u_d, u_d_dot, k + 1, self._phase, e_y, e_z, distance, False,
                               PlanStatus.OK, False)
+
+    def _path_speed(self, remaining: float) -> tuple[float, float]:
+        """u_c and its feed-forward derivative under the update law of eqs. 5.7-5.8 (path_speed.py); the
+        path variable chi starts at the vehicle's arc length and moves on in ``advance``."""
+        mu, length = self.params.path_speed_gain, self._path_length()
+        self._arc = length - remaining
+        if self._chi is None:
+            self._chi = self._arc
+        target_remaining = length - self._chi
+        u_target = self.speed_profile.speed(target_remaining)
+        rate = target_rate(u_target, self._arc, self._chi, mu)
+        return surge_command(u_target, self._arc, self._chi, mu), -self.speed_profile.slope(target_remaining) * rate

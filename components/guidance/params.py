@@ -62,6 +62,15 @@ class GuidanceParams:
     acceptance_radius: float = 2.0  # m
     integral_gain: float = 0.4  # sigma of integral LOS (ilos.py); 0 = plain LOS, eq. (5.16)
     transition_distance: float = 2.5  # m each side of a waypoint
+    # waypoint orientations: eq. (4.9)'s field direction in docking preparation instead of eq. (5.18)'s
+    # bisector, then eq. (5.17)'s LQR optimum with this weight rho on the change between waypoints
+    # (orientation.py); False and 0 keep the bisectors
+    field_heading: bool = False
+    waypoint_lqr_weight: float = 0.0
+    # mu of the path-speed update law of eqs. (5.7)-(5.8), 1/s (path_speed.py); 0 = path following
+    path_speed_gain: float = 0.0
+    # Definition 4.1: farther than this from the path, re-plan from there or fail (safety.py); 0 = off
+    safety_tolerance: float = 0.0  # m
     # a larger move between two updates is a navigation jump (a position fix, a master's first
     # inputs), not travel: the guidance re-localizes on the path and does not count it as arrival
     max_position_jump: float = 10.0  # m
@@ -93,7 +102,8 @@ class GuidanceParams:
             "waypoint_spacing", "final_approach_length", "turn_radius", "lookahead", "transition_distance",
             "cruise_speed", "final_speed", "slowdown_length", "max_planning_steps", "max_position_jump",
         )
-        non_negative = ("switch_start", "switch_length", "node_clearance", "acceptance_radius", "integral_gain")
+        non_negative = ("switch_start", "switch_length", "node_clearance", "acceptance_radius", "integral_gain",
+                        "waypoint_lqr_weight", "path_speed_gain", "safety_tolerance")
         angles = ("psi_correction_min", "psi_correction_max", "theta_min", "theta_max")
         for name in positive + non_negative + angles:
             value = getattr(self, name)
@@ -103,6 +113,11 @@ class GuidanceParams:
                 continue
             if (value <= 0.0) if name in positive else (value < 0.0):
                 raise ValueError(f"{name} must be {'> 0' if name in positive else '>= 0'}, got {value!r}")
+        if not isinstance(self.field_heading, bool):
+            raise ValueError(f"field_heading must be true or false, got {self.field_heading!r}")
+        if self.safety_tolerance > 0.0 and parse_waypoints(self.waypoints_json):
+            raise ValueError("safety_tolerance re-plans from the vehicle's position, which a given path cannot: "
+                             "set waypoints_json = \"\" or safety_tolerance = 0")
         if not isinstance(self.max_planning_steps, int):
             raise ValueError(f"max_planning_steps must be an integer, got {self.max_planning_steps!r}")
         if self.attraction_exponent not in (1, 2):

@@ -19,6 +19,7 @@ class PlanStatus(IntEnum):
     ITERATION_LIMIT = 5
     COLLISION = 6
     MISALIGNED = 7
+    UNSAFE = 8  # off the path with no trajectory from there to the dock (Definition 4.1, safety.py)
 
 
 @dataclass(frozen=True, eq=False)

@@ -162,6 +162,7 @@ def generate_path(
     max_steps: int = 10_000,
     stop_when: Callable[[np.ndarray], bool] | None = None,
     switch_in_valley: bool = False,
+    fractions: list[float] | None = None,
 ) -> PlanResult:
     """Algorithm 1: step the virtual vehicle ``step`` m along Q until it is within epsilon of q_min.
 
@@ -171,6 +172,7 @@ def generate_path(
     weights move it on. ``stop_when(q)`` ends the run early with OK. Delta counts from the start,
     or with ``switch_in_valley`` from the first step within epsilon of the stage-1 minimum:
     section 4.7 applies the second set "once the vehicle is aligned at the centre of the valley".
+    ``fractions``, if given, receives the Lambda in force at each point of the track.
     """
     if not step > 0.0:
         raise ValueError(f"step must be > 0, got {step!r}")
@@ -178,6 +180,8 @@ def generate_path(
         raise ValueError(f"epsilon must be > 0, got {epsilon!r}")
     q = np.asarray(start, dtype=float).copy()
     points = [q.copy()]
+    record = fractions.append if fractions is not None else (lambda lam: None)
+    record(vf.fraction(0.0))
 
     def result(status: PlanStatus, message: str) -> PlanResult:
         return PlanResult(np.array(points), status, message)
@@ -201,10 +205,12 @@ def generate_path(
             if distance > 0.0:
                 q = target.copy()
                 points.append(q.copy())
+                record(vf.fraction(delta))
             continue
         direction = vf.vector(q, delta)
         q = q + (min(step, distance) / float(np.linalg.norm(direction))) * direction
         points.append(q.copy())
+        record(vf.fraction(delta))
         # U is convex, so descent never moves away from its minimiser: distance is the progress
         if monitor.stalled(float(np.linalg.norm(q - vf.minimum(delta)))):
             recent = np.array(points[-monitor.window:])

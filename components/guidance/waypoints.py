@@ -8,7 +8,8 @@ angle of the path ramps linearly from the leg angle to that bisector and on to t
 leg angle, so the LOS command has no step at a waypoint. The ramp is ours: the thesis prints
 only the orientation at the waypoint. Without it (``ramp=False``, the thesis profile) the
 reference holds the printed bisector throughout the zone and steps at its edges; with the zone
-half a segment long or more, that is the orientation of the nearest waypoint.
+half a segment long or more, that is the orientation of the nearest waypoint. ``orientations``
+replaces the bisectors by given ones (eq. 5.17's optimum or eq. 4.9's field, orientation.py).
 """
 
 from __future__ import annotations
@@ -29,7 +30,10 @@ class WaypointPath:
     """Segments between consecutive waypoints, with the data the per-step guidance needs."""
 
     def __init__(self, waypoints: Sequence[Sequence[float]], transition_distance: float,
-                 acceptance_radius: float, ramp: bool = True) -> None:
+                 acceptance_radius: float, ramp: bool = True,
+                 orientations: Sequence[tuple[float, float]] | None = None) -> None:
+        """``orientations``: (psi_i, theta_i) in rad at every waypoint (only the interior ones are used);
+        None: the bisectors of eqs. 5.18-5.19."""
         if len(waypoints) < 2:
             raise ValueError("a waypoint path needs at least 2 waypoints")
         self.waypoints = [tuple(float(v) for v in w) for w in waypoints]
@@ -37,10 +41,21 @@ class WaypointPath:
         self.acceptance_radius = acceptance_radius
         self.ramp = ramp
         count = len(self.segments)
-        # half the turn at the start waypoint of each segment; the first one has none
+        # the orientation at the start waypoint of segment k relative to the incoming leg (enter) and to
+        # segment k (leave); the first waypoint has none. Bisectors: +-half the turn.
         segs = self.segments
-        self._half_turn_psi = [0.0] + [0.5 * ssa(segs[k].psi - segs[k - 1].psi) for k in range(1, count)]
-        self._half_turn_theta = [0.0] + [0.5 * (segs[k].theta - segs[k - 1].theta) for k in range(1, count)]
+        if orientations is None:
+            half_psi = [0.0] + [0.5 * ssa(segs[k].psi - segs[k - 1].psi) for k in range(1, count)]
+            half_theta = [0.0] + [0.5 * (segs[k].theta - segs[k - 1].theta) for k in range(1, count)]
+            self._enter = list(zip(half_psi, half_theta))
+            self._leave = [(-a, -b) for a, b in self._enter]
+        else:
+            if len(orientations) != len(self.waypoints):
+                raise ValueError(f"need one orientation per waypoint ({len(self.waypoints)}), got {len(orientations)}")
+            self._enter = [(0.0, 0.0)] + [(ssa(orientations[k][0] - segs[k - 1].psi), orientations[k][1] - segs[k - 1].theta)
+                                          for k in range(1, count)]
+            self._leave = [(0.0, 0.0)] + [(ssa(orientations[k][0] - segs[k].psi), orientations[k][1] - segs[k].theta)
+                                          for k in range(1, count)]
         self._zone = [min(transition_distance, 0.5 * seg.length) for seg in self.segments]
         # path length from the end of segment k to the final waypoint
         self.length_after = [0.0] * count
@@ -85,8 +100,10 @@ class WaypointPath:
         psi, theta = seg.psi, seg.theta
         if along < zone and k > 0:
             w = (zone - max(along, 0.0)) / zone if self.ramp else 1.0
-            return ssa(psi - self._half_turn_psi[k] * w), theta - self._half_turn_theta[k] * w
+            d_psi, d_theta = self._leave[k]
+            return ssa(psi + d_psi * w), theta + d_theta * w
         if along > seg.length - zone and k + 1 < len(self.segments):
             w = (min(along, seg.length) - (seg.length - zone)) / zone if self.ramp else 1.0
-            return ssa(psi + self._half_turn_psi[k + 1] * w), theta + self._half_turn_theta[k + 1] * w
+            d_psi, d_theta = self._enter[k + 1]
+            return ssa(psi + d_psi * w), theta + d_theta * w
         return psi, theta

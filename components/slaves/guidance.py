@@ -48,6 +48,11 @@ _SCALARS = {
     "integral_gain": ("1", "sigma of integral LOS against cross currents; 0 = plain LOS (eq. 5.16), the thesis "
                       "profile's default"),
     "transition_distance": ("m", "half length of the optimal-waypoint transition, eqs. 5.17-5.19"),
+    "field_heading": (None, "orient docking-preparation waypoints by the vector field, eq. 4.9, instead of the "
+                            "bisector of eq. 5.18"),
+    "waypoint_lqr_weight": ("1", "rho of eq. 5.17's LQR over the waypoint orientations; 0 = eqs. 5.18-5.19 as they are"),
+    "path_speed_gain": ("1/s", "mu of the path-speed update law, eqs. 5.7-5.8; 0 = path following without it"),
+    "safety_tolerance": ("m", "Definition 4.1: farther off the path, re-plan from there or fail (UNSAFE); 0 = off"),
     "max_position_jump": ("m", "a larger move between two updates is a navigation jump: re-localize, no arrival"),
     "psi_correction_min": ("rad", "lower bound of atan(-e_y/Delta)"),
     "psi_correction_max": ("rad", "upper bound of atan(-e_y/Delta)"),
@@ -92,7 +97,7 @@ class AuvGuidance(CoreSlave):
         output_port("distance_to_dock", "m", "straight-line distance to the dock N3", depends_on=_POSITION),
         output_port("done", None, "arrived at the dock or failed to plan", "Boolean", _POSITION),
         output_port("plan_status", None, "0 ok, 1 start in obstacle, 2 goal in obstacle, 3 local minimum, "
-                    "4 oscillation, 5 iteration limit, 6 collision, 7 misaligned", "Integer", _POSITION),
+                    "4 oscillation, 5 iteration limit, 6 collision, 7 misaligned, 8 unsafe", "Integer", _POSITION),
         output_port("failed", None, "no path from the vehicle's position (plan_status says why): the mission "
                     "failed", "Boolean", _POSITION),
         *(parameter(f"{name}_{axis}", float(value), unit, f"{name}, {axis} component")

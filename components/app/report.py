@@ -39,7 +39,7 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
 
 # chapter 3's three, then chapter 5's: the matrix, the currents, the laws, the matrix on wide nodes
 CAMPAIGNS = ("controller_study", "controller_switching", "coefficient_study", "docking_matrix", "docking_currents",
-             "docking_laws", "docking_wide", "thesis_path")
+             "docking_laws", "docking_wide", "thesis_path", "guidance_extras")
 # how the tables name docking_wide.toml's rows: our geometry, not the thesis's (it prints none)
 WIDE_NODES = "wide nodes (ours)"
 
@@ -83,6 +83,7 @@ def build_report(out: Path, workers: int | None = None, runs: Path | None = None
     matrix, *others = (sweep(n) for n in chapter5)
     parts += _chapter5(out / "chapter5", matrix, *others)
     parts += _profiles(out / "profiles.md", matrix, sweep("thesis_path"))
+    parts += _extras(out / "extras.md", sweep("guidance_extras"))
     summary = out / "summary.md"
     summary.write_text("\n".join(parts), encoding="utf-8")
     return summary
@@ -116,6 +117,20 @@ def _profiles(path: Path, matrix: CampaignResult, variants: CampaignResult) -> l
     path.write_text(profiles_markdown(matrix_cases, cases, corners), encoding="utf-8")
     return ["## Guidance profiles `tuned` and `thesis`\n",
             f"Both profiles side by side, and why the thesis path misses from off the axis: [{path.name}]({path.name}).\n"]
+
+
+def _extras(path: Path, result: CampaignResult) -> list[str]:
+    """extras.md, eq. 4.9, eq. 5.17, eqs. 5.7-5.8 and Definition 4.1 on the docking mission
+    (components/mission/extras.py), and its link."""
+    from ..mission.extras import extras_markdown
+
+    cases = [(case.name, errors, frame) for case, (_, errors), (_, frame)
+             in zip(result.campaign.cases, _docking(result), _cases(result))]
+    path.write_text(extras_markdown(cases), encoding="utf-8")
+    return ["## Eq. 4.9, eq. 5.17, eqs. 5.7-5.8 and Definition 4.1
+",
+            f"Each on the docking mission through the FMUs, beside the mission without it: [{path.name}]({path.name}).
+"]
 
 
 def _links(paths: list[Path], base: Path) -> str:

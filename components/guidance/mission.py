@@ -154,8 +154,9 @@ class Guidance:
         return list(zip(psi, theta)) + [(legs[-1].psi, legs[-1].theta)]
 
     def _field_headings(self, waypoints: np.ndarray) -> dict[int, float]:
-        """Eq. 4.9 at each interior docking-preparation waypoint before the final approach, with the
-        switching weights (eq. 4.14) the virtual vehicle had at the nearest point of its track."""
+        """Eq. 4.9 at each interior docking-preparation waypoint whose nearest point of the virtual
+        vehicle's track is not the track's end (beyond it lies the tuned run-in, not the field's path),
+        with the switching weights (eq. 4.14) the virtual vehicle had at that point."""
         p, nodes = self.params, self.geometry.nodes
         prep = self.plan_result.docking_path
         vf = SwitchingVectorField(nodes, p.weights_stage1, p.weights_stage2, p.switch_start, p.switch_length)
@@ -166,10 +167,12 @@ class Guidance:
         lambdas = np.array(fractions[: len(prep)])
         stage1, stage2 = np.array(p.weights_stage1), np.array(p.weights_stage2)
         headings = {}
-        for i in range(1, min(self._final_index, len(waypoints) - 1)):
-            if not self._docking[i]:
+        end = self._final_index if p.profile == "tuned" else len(waypoints) - 1
+        for i in range(1, min(end, len(waypoints) - 1)):
+            nearest = int(np.argmin(np.linalg.norm(prep - waypoints[i], axis=1)))
+            if not self._docking[i] or nearest == len(prep) - 1:
                 continue
-            lam = float(lambdas[int(np.argmin(np.linalg.norm(prep - waypoints[i], axis=1)))])
+            lam = float(lambdas[nearest])
             weights = (1.0 - lam) * stage1 + lam * stage2
             if float(np.linalg.norm(field(waypoints[i], nodes, weights))) >= _FIELD_DIRECTION_FLOOR * weights.sum():
                 headings[i] = field_orientation(waypoints[i], nodes, weights)

@@ -127,10 +127,8 @@ def _extras(path: Path, result: CampaignResult) -> list[str]:
     cases = [(case.name, errors, frame) for case, (_, errors), (_, frame)
              in zip(result.campaign.cases, _docking(result), _cases(result))]
     path.write_text(extras_markdown(cases), encoding="utf-8")
-    return ["## Eq. 4.9, eq. 5.17, eqs. 5.7-5.8 and Definition 4.1
-",
-            f"Each on the docking mission through the FMUs, beside the mission without it: [{path.name}]({path.name}).
-"]
+    return ["## Eq. 4.9, eq. 5.17, eqs. 5.7-5.8 and Definition 4.1\n",
+            f"Each on the docking mission through the FMUs, beside the mission without it: [{path.name}]({path.name}).\n"]
 
 
 def _links(paths: list[Path], base: Path) -> str:

@@ -5,9 +5,10 @@ grad U_xi). We read it as the direction of Q = -grad U of eq. 4.10 at a point, w
 is the direction the virtual vehicle moves in (atan of the ratio cannot tell grad U from -grad U);
 for a single node it is the bearing of that node, the per-node reading of the subscript i.
 
-Eq. 5.17 (line 1553) minimises sum_i J_i(psi_{i-1} - psi_i) over the waypoint orientations, "regulated
-by a linear quadratic regulator" (line 1549), with eqs. 5.18-5.19 as "the choice of psi and theta for
-the optimisation problem". Our reading: a discrete LQ tracking problem along the waypoints, the state
+Eq. 5.17 (line 1553) minimises sum_i J_i(psi_{i-1} - psi_i) over the waypoint orientations, to
+"regulate the path via orientation angle by a linear quadratic regulator" (line 1549), with eqs.
+5.18-5.19 as "the choice of psi and theta for the optimisation problem". J_i is not printed, and the
+changes alone are minimised by equal orientations everywhere. Our reading: a discrete LQ tracking problem along the waypoints, the state
 x_i the orientation at interior waypoint i, the input u_i = x_i - x_{i-1}, the reference r_i the
 eq. 5.18 (or eq. 4.9) orientation there, x_0 the first leg's angle, and the quadratic stage cost
 J_i = (x_i - r_i)^2 + rho u_i^2. rho = 0 returns the references unchanged.

@@ -141,3 +141,16 @@ def test_definition_4_1_replans_from_a_safe_state_and_fails_an_unsafe_one():
 def test_definition_4_1_needs_a_planned_path():
     with pytest.raises(ValueError, match="safety_tolerance re-plans"):
         GuidanceParams(waypoints_json="[[0, 0, 0], [10, 0, 0]]", safety_tolerance=1.0)
+
+
+def test_the_fmu_parameters_reach_the_core_and_default_to_off():
+    """The AuvGuidance FMU's four parameters, their FMI types and units, and what the core gets."""
+    from auv_cosim.components.slaves.guidance import AuvGuidance, guidance_parameters
+
+    ports = {port.name: port for port in AuvGuidance.ports}
+    assert (ports["field_heading"].type, ports["field_heading"].start) == ("Boolean", False)
+    assert [(ports[n].unit, ports[n].start) for n in ("waypoint_lqr_weight", "path_speed_gain", "safety_tolerance")] \
+        == [("1", 0.0), ("1/s", 0.0), ("m", 0.0)]
+    p = guidance_parameters({"field_heading": True, "waypoint_lqr_weight": 4.0, "path_speed_gain": 0.05,
+                             "safety_tolerance": 5.0})
+    assert (p.field_heading, p.waypoint_lqr_weight, p.path_speed_gain, p.safety_tolerance) == (True, 4.0, 0.05, 5.0)

@@ -39,9 +39,10 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
 
 
 # chapter 3's three, then chapter 5's: the matrix on the thesis's geometry, the matrix on our default nodes,
-# the currents, the laws, the matrix on wide nodes, figs. 5.5/5.6 through the FMUs, then the profiles' variants
+# the currents, the laws, the matrix on wide nodes, figs. 5.5/5.6 through the FMUs, the profiles' variants,
+# then the optional parts of chapters 4-5 (eqs. 4.9, 5.17, 5.7-5.8, Definition 4.1)
 CAMPAIGNS = ("controller_study", "controller_switching", "coefficient_study", "thesis_matrix", "docking_matrix",
-             "docking_currents", "docking_laws", "docking_wide", "figures_5_5_5_6", "thesis_path")
+             "docking_currents", "docking_laws", "docking_wide", "figures_5_5_5_6", "thesis_path", "guidance_extras")
 # how the tables name the rows on our geometries, not the thesis's (docs/guidance.md, "The thesis's geometry")
 DEFAULT_NODES = "default nodes (ours)"
 WIDE_NODES = "wide nodes (ours)"
@@ -92,6 +93,7 @@ def build_report(out: Path, workers: int | None = None, runs: Path | None = None
     thesis, matrix, *others = (sweep(n) for n in chapter5)
     parts += _chapter5(out / "chapter5", thesis, matrix, *others)
     parts += _profiles(out / "profiles.md", matrix, sweep("thesis_path"))
+    parts += _extras(out / "extras.md", sweep("guidance_extras"))
     summary = out / "summary.md"
     summary.write_text("\n".join(parts), encoding="utf-8")
     return summary
@@ -125,6 +127,18 @@ def _profiles(path: Path, matrix: CampaignResult, variants: CampaignResult) -> l
     path.write_text(profiles_markdown(matrix_cases, cases, corners), encoding="utf-8")
     return ["## Guidance profiles `tuned` and `thesis`\n",
             f"Both profiles side by side, and why the thesis path misses from off the axis: [{path.name}]({path.name}).\n"]
+
+
+def _extras(path: Path, result: CampaignResult) -> list[str]:
+    """extras.md, eq. 4.9, eq. 5.17, eqs. 5.7-5.8 and Definition 4.1 on the docking mission
+    (components/mission/extras.py), and its link."""
+    from ..mission.extras import extras_markdown
+
+    cases = [(case.name, errors, frame) for case, (_, errors), (_, frame)
+             in zip(result.campaign.cases, _docking(result), _cases(result))]
+    path.write_text(extras_markdown(cases), encoding="utf-8")
+    return ["## Eq. 4.9, eq. 5.17, eqs. 5.7-5.8 and Definition 4.1\n",
+            f"Each on the docking mission through the FMUs, beside the mission without it: [{path.name}]({path.name}).\n"]
 
 
 def _links(paths: list[Path], base: Path) -> str:

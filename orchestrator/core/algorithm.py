@@ -41,8 +41,9 @@ class Algorithm(Protocol):
     exchange: Exchange
     coupling_statistics: LoopStatistics | None
 
-    def initialize(self) -> None:
-        """In initialization mode: the initial exchange, if any."""
+    def initialize(self, touched: set[str]) -> None:
+        """In initialization mode, after the events at the start (which touched these slaves):
+        the initial exchange, if any."""
 
     def after_initialization(self) -> None:
         """After fmi2ExitInitializationMode: read the outputs (and pass them on)."""
@@ -73,14 +74,18 @@ class Jacobi:
 
     # -- the life cycle -------------------------------------------------------------
 
-    def initialize(self) -> None:
+    def initialize(self, touched: set[str]) -> None:
         """Exchange initial outputs to a fixed point; without the initial exchange, connected
-        inputs keep the start values their buffers were given."""
-        if self.initial_exchange:
-            bound = self.experiment.init_iterations
-            if self.exchange.loop_statistics is not None:  # a loop is solved there too, to its tolerance
-                bound = max(bound, self.experiment.loop_iterations)
-            self.exchange.settle(self.exchange.exchange_order, True, "initialization", self.t0, bound)
+        inputs keep the start values their buffers were given, and the slaves that events at the
+        start touched get their inputs here, so the start row shows their effect."""
+        if not self.initial_exchange:
+            for name in touched:
+                self.exchange.slaves[name].push_inputs()
+            return
+        bound = self.experiment.init_iterations
+        if self.exchange.loop_statistics is not None:  # a loop is solved there too, to its tolerance
+            bound = max(bound, self.experiment.loop_iterations)
+        self.exchange.settle(self.exchange.exchange_order, True, "initialization", self.t0, bound)
 
     def after_initialization(self) -> None:
         """Read the outputs as they are after fmi2ExitInitializationMode (an FMU may compute them

@@ -167,8 +167,7 @@ class Execution:
     def initialize(self) -> None:
         """The events at the start, the initial exchange, fmi2ExitInitializationMode, the first row."""
         system, e, algorithm = self.system, self.experiment, self.algorithm
-        self.events.apply_due(e.start)
-        algorithm.initialize()
+        algorithm.initialize(self.events.apply_due(e.start))
         for slave in self.slaves.values():
             slave.exit_initialization()
         algorithm.after_initialization()

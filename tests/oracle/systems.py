@@ -16,13 +16,13 @@ from tests.oracle.fmus import KINDS, MODE_ITEMS
 
 # Issue 23, part 2: two [[events]] on one input are silently dropped (both values are logged, the
 # FMU receives neither).
-SEVERAL_EVENTS_ON_ONE_INPUT = False
+SEVERAL_EVENTS_ON_ONE_INPUT = True
 # Issue 23, part 2: start values are set before fmi2SetupExperiment, so an FMU that, like the
 # 20-sim one, takes a parameter only in initialization mode ignores it (x0 of our blocks).
-START_VALUES_IN_INITIALIZATION_MODE = False
+START_VALUES_IN_INITIALIZATION_MODE = True
 # Issue 23, part 2: canHandleVariableCommunicationStepSize="false" is never read; such an FMU
 # (OFixedGain) still gets a shortened last step at a stop off the grid.
-FIXED_STEP_FMU_AT_AN_OFF_GRID_STOP = False
+FIXED_STEP_FMU_AT_AN_OFF_GRID_STOP = True
 # Finding (tests/oracle/README.md, F1): an event at a point inside a slow component's step makes
 # the master read that component's outputs at its step's end, ahead of time.
 EVENTS_INSIDE_A_SLOW_STEP = False
@@ -39,7 +39,7 @@ SLOW_FEEDTHROUGH = False
 # Finding (tests/oracle/README.md, F5): with initialization = "none", an event at the start time
 # reaches the FMU only at its first step; the t = start row logs the new input beside the outputs
 # of the old one.
-EVENTS_AT_START_WITHOUT_INITIAL_EXCHANGE = False
+EVENTS_AT_START_WITHOUT_INITIAL_EXCHANGE = True
 
 STEPS = (0.1, 0.25, 0.125)
 GAINS = (2.0, -0.5, 0.1, 3.0)

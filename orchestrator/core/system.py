@@ -51,6 +51,7 @@ class Ports:
     inputs: list[Variable]  # set in the instance: connected, set by events, logged
     outputs: list[Variable]  # read from it: connected, logged, the stop and fail flags
     events: list[ScheduledEvent]  # in time order, the wiring's order at one time
+    logged: list[Variable]  # its columns of the CSV, in their order
 
 
 @dataclass
@@ -131,6 +132,7 @@ def _ports(system: System) -> dict[str, Ports]:
     inputs: dict[str, dict[str, Variable]] = {name: {} for name in system.infos}
     outputs: dict[str, dict[str, Variable]] = {name: {} for name in system.infos}
     events: dict[str, list[ScheduledEvent]] = {name: [] for name in system.infos}
+    logged: dict[str, list[Variable]] = {name: [] for name in system.infos}
     for l in system.links:
         inputs[l.target].setdefault(l.input.name, l.input)
     for event in system.events:
@@ -140,6 +142,7 @@ def _ports(system: System) -> dict[str, Ports]:
     for l in system.links:
         outputs[l.source].setdefault(l.output.name, l.output)
     for component, v in system.logged:
+        logged[component].append(v)
         if v.causality == "output":
             outputs[component].setdefault(v.name, v)
     for flag in (system.stop_when, system.fail_when):
@@ -148,7 +151,7 @@ def _ports(system: System) -> dict[str, Ports]:
     for component, v in system.logged:
         if v.causality == "input":
             inputs[component].setdefault(v.name, v)
-    return {name: Ports(list(inputs[name].values()), list(outputs[name].values()), events[name])
+    return {name: Ports(list(inputs[name].values()), list(outputs[name].values()), events[name], logged[name])
             for name in system.infos}
 
 

@@ -69,6 +69,7 @@ def test_an_input_set_by_several_events_is_one_exchanged_variable(types_fmu, tmp
         """)
     system = prepare(load_wiring(path))
     assert [v.name for v in system.ports["c"].inputs] == ["r_in", "i_in", "s_in"]
+    assert [v.name for v in system.ports["c"].logged] == ["r_in", "r_out"]
     assert [(e.time, e.variable.name, e.value) for e in system.ports["c"].events] == [
         (0.2, "r_in", 1.5), (0.2, "i_in", 3), (0.2, "s_in", "a"), (0.4, "r_in", 5.0), (0.4, "i_in", 7),
         (0.4, "s_in", "b"), (0.4, "r_in", -1.0)]

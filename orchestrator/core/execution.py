@@ -2,9 +2,9 @@
 
 * setup: instantiate every slave, fmi2SetupExperiment and
   fmi2EnterInitializationMode, each start value set in the phase the FMI state
-  machines allow for its kind of variable (slaves/protocol.py, `start_phase`):
-  initial = "approx" before initialization mode, initial = "exact" (every
-  parameter) and inputs in it, as libcosim sets them;
+  machines allow for its kind of variable (slaves/protocol.py, `start_phases`):
+  initial = "exact" (every parameter) before and in initialization mode,
+  "approx" before it, inputs in it (where libcosim sets them all);
 * initialize: the events due at the start, the algorithm's initial exchange,
   fmi2ExitInitializationMode, the first row;
 * step: the algorithm's step, the events due, then the point's observers;
@@ -46,7 +46,7 @@ from ..slaves.buffers import fast_view
 from ..slaves.fmi2 import Instance
 from ..slaves.fmi3 import Instance3
 from ..slaves.isolation import IsolatedInstance
-from ..slaves.protocol import Slave, StartPhase, start_phase
+from ..slaves.protocol import Slave, StartPhase, start_phases
 from ..slaves.python_component import PythonInstance, load_class
 from ..slaves.sources import SourceInstance, read_source
 from ..wiring import Wiring
@@ -161,7 +161,7 @@ class Execution:
     def _set_starts(self, slave: Slave, phase: StartPhase) -> None:
         """The wiring's start values that FMI allows to be set in this phase (slaves/protocol.py)."""
         for variable, value in self.system.starts.get(slave.name, []):
-            if start_phase(variable) is phase:
+            if phase in start_phases(variable):
                 slave.set_start(variable, value)
 
     def initialize(self) -> None:

@@ -9,7 +9,7 @@ its model description, never probed for.
 
 The life cycle follows the FMI 2.0 co-simulation state machine (section
 4.2.4; FMI 3.0 likewise, section 5.2): instantiated (the constructor), start
-values of each phase (`start_phase`), `setup`, `enter_initialization`,
+values of each phase (`start_phases`), `setup`, `enter_initialization`,
 `exit_initialization`, then `push_inputs` / `do_step` / `pull_outputs` at
 every communication point, and `close`.
 """
@@ -37,19 +37,27 @@ class StartPhase(Enum):
     """When a start value may be set (FMI 2.0 section 4.2.4's state table; FMI 3.0 section 5.2)."""
 
     CONFIGURATION = "configuration"  # FMI 3.0 structural parameters: in configuration mode
-    INSTANTIATED = "instantiated"  # initial = "approx": before initialization mode only
-    INITIALIZATION = "initialization"  # initial = "exact" and inputs: in initialization mode
+    INSTANTIATED = "instantiated"  # before initialization mode: initial = "approx" or "exact"
+    INITIALIZATION = "initialization"  # in initialization mode: initial = "exact" and inputs
 
 
-def start_phase(variable: Variable) -> StartPhase:
-    """The phase in which the master sets this variable's start value. libcosim sets every start
-    value in initialization mode; the standard allows that for inputs and initial = "exact"
-    (every FMI 2.0 parameter), and requires an "approx" value to be set before it."""
+def start_phases(variable: Variable) -> frozenset[StartPhase]:
+    """The phases in which the master sets this variable's start value: every phase the standard
+    allows for it. initial = "exact" (every FMI 2.0 parameter) may be set before and in
+    initialization mode, and is set in both: some FMUs read a parameter in fmi2SetupExperiment,
+    others (a 20-sim FMU) only in initialization mode, where libcosim sets every start value;
+    "approx" only before it, inputs only in it, structural parameters in configuration mode."""
     if variable.causality == "structuralParameter":
-        return StartPhase.CONFIGURATION
-    if variable.causality != "input" and variable.initial == "approx":
-        return StartPhase.INSTANTIATED
-    return StartPhase.INITIALIZATION
+        return _CONFIGURATION
+    if variable.causality == "input":
+        return _INITIALIZATION
+    return _INSTANTIATED if variable.initial == "approx" else _BOTH
+
+
+_CONFIGURATION = frozenset({StartPhase.CONFIGURATION})
+_INSTANTIATED = frozenset({StartPhase.INSTANTIATED})
+_INITIALIZATION = frozenset({StartPhase.INITIALIZATION})
+_BOTH = _INSTANTIATED | _INITIALIZATION
 
 
 class Buffers(Protocol):
@@ -75,7 +83,7 @@ class Slave(Protocol):
     can_handle_variable_step: bool  # canHandleVariableCommunicationStepSize
 
     def set_start(self, variable: Variable, value: Any) -> None:
-        """Set one start value, in the phase `start_phase` gives for the variable."""
+        """Set one start value, in a phase `start_phases` gives for the variable."""
 
     def setup(self, start: float, stop: float) -> None:
         """The experiment's start and stop time (fmi2SetupExperiment)."""

@@ -13,7 +13,7 @@ from auv_cosim.orchestrator.errors import WiringError
 from auv_cosim.orchestrator.slaves.fmi2 import Instance
 from auv_cosim.orchestrator.slaves.fmi3 import Instance3
 from auv_cosim.orchestrator.slaves.isolation import IsolatedInstance
-from auv_cosim.orchestrator.slaves.protocol import COMPLETE, Slave, StartPhase, start_phase
+from auv_cosim.orchestrator.slaves.protocol import COMPLETE, Slave, StartPhase, start_phases
 from auv_cosim.orchestrator.slaves.python_component import PythonInstance
 from auv_cosim.orchestrator.slaves.sources import SourceInstance, read_source
 from auv_cosim.orchestrator.slaves.description import Variable
@@ -68,13 +68,14 @@ def _variable(causality: str, initial: str | None) -> Variable:
 
 
 def test_start_values_are_set_in_the_phase_the_fmi_state_machines_allow():
-    """FMI 2.0 4.2.4 / FMI 3.0 5.2: approx before initialization mode, exact and inputs in it,
-    structural parameters in configuration mode."""
-    assert start_phase(_variable("parameter", "exact")) is StartPhase.INITIALIZATION
-    assert start_phase(_variable("parameter", None)) is StartPhase.INITIALIZATION  # FMI's default: exact
-    assert start_phase(_variable("input", None)) is StartPhase.INITIALIZATION
-    assert start_phase(_variable("local", "approx")) is StartPhase.INSTANTIATED
-    assert start_phase(_variable("structuralParameter", "exact")) is StartPhase.CONFIGURATION
+    """FMI 2.0 4.2.4 / FMI 3.0 5.2: exact before and in initialization mode, approx before it,
+    inputs in it, structural parameters in configuration mode."""
+    both = {StartPhase.INSTANTIATED, StartPhase.INITIALIZATION}
+    assert start_phases(_variable("parameter", "exact")) == both
+    assert start_phases(_variable("parameter", None)) == both  # FMI's default for a parameter: exact
+    assert start_phases(_variable("input", None)) == {StartPhase.INITIALIZATION}
+    assert start_phases(_variable("local", "approx")) == {StartPhase.INSTANTIATED}
+    assert start_phases(_variable("structuralParameter", "exact")) == {StartPhase.CONFIGURATION}
 
 
 def test_the_build_hint_for_a_missing_fmu_comes_from_the_application(tmp_path):

@@ -259,7 +259,9 @@ class Guidance:
                                     p.integral_gain * self._y_int)
         self._e_y = e_y
         if check_safety and not jumped and self._phase is not Phase.ARRIVED:
-            off = math.sqrt((along - s) ** 2 + e_y * e_y + e_z * e_z)
+            # past the last segment's end the vehicle flies on along it to the dock's plane: on the path
+            ahead = 0.0 if k == len(path.segments) - 1 and along > seg.length else along - s
+            off = math.sqrt(ahead * ahead + e_y * e_y + e_z * e_z)
             state = safety_state(off, p.safety_tolerance, lambda: self.plan(x, y, z) is PlanStatus.OK)
             if state is Safety.UNSAFE:
                 reason = self.message

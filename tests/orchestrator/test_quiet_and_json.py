@@ -62,7 +62,8 @@ def test_sweep_dry_run_json_is_json(laid_out):
     done = _cli("sweep", "examples/campaigns/docking_laws.toml", "--dry-run", "--json", cwd=laid_out)
     listing = json.loads(done.stdout)
     assert listing["done"] == 0 and listing["to_run"] == len(listing["cases"]) > 1
-    assert set(listing["cases"][0]) == {"id", "name", "done", "settings"}
+    assert set(listing["cases"][0]) == {"id", "name", "done", "state", "settings"}
+    assert {case["state"] for case in listing["cases"]} == {"to run"}
 
 
 def test_cache_and_env_json(tmp_path):

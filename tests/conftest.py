@@ -29,6 +29,29 @@ def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
     shutil.rmtree(SESSION_HOME, ignore_errors=True)
 
 
+# The developer's quick tier is `pytest -m "not slow"`; the README's command runs everything. These
+# modules took most of the suite's time (pytest --durations=0): whole missions, other masters, a C
+# host, a wheel install, every documented command, campaigns, crash and fault runs, figure sets.
+SLOW_MODULES = {
+    "tests/interop/test_other_masters.py", "tests/mission/test_docking.py", "tests/interop/test_c_host.py",
+    "tests/packaging/test_install.py", "tests/docs/test_docs_commands.py", "tests/campaign/test_execution.py",
+    "tests/reliability/test_faults.py", "tests/orchestrator/test_crosscheck.py",
+    "tests/reliability/test_durability.py", "tests/api/test_formats.py", "tests/guidance/test_guidance_figures.py",
+    "tests/reliability/test_bad_input_surfaces.py", "tests/orchestrator/test_quiet_and_json.py",
+    "tests/campaign/test_damaged_store.py", "tests/api/test_notebook.py", "tests/orchestrator/test_cli.py",
+    "tests/guidance/test_field_figures.py", "tests/docs/test_core_figures.py",
+    "tests/reliability/test_environment.py", "tests/fmi/test_our_fmus.py",
+    "tests/mission/test_thesis_geometry_docking.py", "tests/reliability/test_numeric_edges.py",
+    "tests/interop/test_replace_controller.py",
+}
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    for item in items:
+        if Path(item.fspath).relative_to(ROOT).as_posix() in SLOW_MODULES:
+            item.add_marker(pytest.mark.slow)
+
+
 @pytest.fixture(scope="session")
 def test_fmus(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     """Small FMUs with analytic behaviour: pythonfmu gain and integrator, C gains."""

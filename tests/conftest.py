@@ -42,7 +42,7 @@ SLOW_MODULES = {
     "tests/guidance/test_field_figures.py", "tests/docs/test_core_figures.py",
     "tests/reliability/test_environment.py", "tests/fmi/test_our_fmus.py",
     "tests/mission/test_thesis_geometry_docking.py", "tests/reliability/test_numeric_edges.py",
-    "tests/interop/test_replace_controller.py",
+    "tests/interop/test_replace_controller.py", "tests/reliability/test_fuzz_readers.py",
 }
 
 
